@@ -1,0 +1,305 @@
+#include "mesh_io.h"
+
+#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <OpenMesh/Core/IO/reader/OBJReader.hh>
+#include <OpenMesh/Core/IO/reader/OFFReader.hh>
+#include <OpenMesh/Core/IO/reader/PLYReader.hh>
+#include <OpenMesh/Core/IO/reader/STLReader.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "atomic_file.h"
+#include "errors.h"
+
+namespace bsc {
+namespace {
+
+namespace OM = OpenMesh;
+namespace OMIO = OpenMesh::IO;
+
+// Collects what an OpenMesh reader produces into RawMesh, without OpenMesh's halfedge
+// structure: that structure silently drops or duplicates non-manifold faces, and those
+// are exactly what validation must see.
+class RawImporter final : public OMIO::BaseImporter {
+ public:
+  explicit RawImporter(RawMesh& raw) : raw_(raw) {}
+
+  OM::VertexHandle add_vertex(const OM::Vec3f& p) override {
+    return add_vertex(OM::Vec3d(p[0], p[1], p[2]));
+  }
+  OM::VertexHandle add_vertex(const OM::Vec3d& p) override {
+    raw_.points.emplace_back(p[0], p[1], p[2]);
+    return OM::VertexHandle(static_cast<int>(raw_.points.size()) - 1);
+  }
+  OM::VertexHandle add_vertex() override { return add_vertex(OM::Vec3d(0, 0, 0)); }
+  OM::HalfedgeHandle add_edge(OM::VertexHandle, OM::VertexHandle) override { return OM::HalfedgeHandle(); }
+  OM::FaceHandle add_face(const VHandles& corners) override {
+    if (corners.size() < 3) {
+      ++raw_.short_faces;
+      return OM::FaceHandle();
+    }
+    if (corners.size() > 3) ++raw_.polygons_triangulated;
+    for (size_t k = 1; k + 1 < corners.size(); ++k) {
+      raw_.triangles.push_back({corners[0].idx(), corners[k].idx(), corners[k + 1].idx()});
+    }
+    return OM::FaceHandle(static_cast<int>(raw_.triangles.size()) - 1);
+  }
+  OM::FaceHandle add_face(OM::HalfedgeHandle) override { return OM::FaceHandle(); }
+  void set_point(OM::VertexHandle vh, const OM::Vec3f& p) override {
+    if (vh.idx() >= 0 && static_cast<size_t>(vh.idx()) < raw_.points.size())
+      raw_.points[vh.idx()] = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  size_t n_vertices() const override { return raw_.points.size(); }
+  size_t n_faces() const override { return raw_.triangles.size(); }
+  size_t n_edges() const override { return 0; }
+
+  // Attributes the pipeline does not use.
+  void add_face_texcoords(OM::FaceHandle, OM::VertexHandle, const std::vector<OM::Vec2f>&) override {}
+  void add_face_texcoords(OM::FaceHandle, OM::VertexHandle, const std::vector<OM::Vec3f>&) override {}
+  void set_face_texindex(OM::FaceHandle, int) override {}
+  void set_halfedge(OM::VertexHandle, OM::HalfedgeHandle) override {}
+  void set_normal(OM::VertexHandle, const OM::Vec3f&) override {}
+  void set_normal(OM::VertexHandle, const OM::Vec3d&) override {}
+  void set_color(OM::VertexHandle, const OM::Vec3uc&) override {}
+  void set_color(OM::VertexHandle, const OM::Vec4uc&) override {}
+  void set_color(OM::VertexHandle, const OM::Vec3f&) override {}
+  void set_color(OM::VertexHandle, const OM::Vec4f&) override {}
+  void set_texcoord(OM::VertexHandle, const OM::Vec2f&) override {}
+  void set_status(OM::VertexHandle, const OM::Attributes::StatusInfo&) override {}
+  void set_next(OM::HalfedgeHandle, OM::HalfedgeHandle) override {}
+  void set_face(OM::HalfedgeHandle, OM::FaceHandle) override {}
+  void request_face_texcoords2D() override {}
+  void set_texcoord(OM::HalfedgeHandle, const OM::Vec2f&) override {}
+  void set_texcoord(OM::VertexHandle, const OM::Vec3f&) override {}
+  void set_texcoord(OM::HalfedgeHandle, const OM::Vec3f&) override {}
+  void set_status(OM::HalfedgeHandle, const OM::Attributes::StatusInfo&) override {}
+  void set_color(OM::EdgeHandle, const OM::Vec3uc&) override {}
+  void set_color(OM::EdgeHandle, const OM::Vec4uc&) override {}
+  void set_color(OM::EdgeHandle, const OM::Vec3f&) override {}
+  void set_color(OM::EdgeHandle, const OM::Vec4f&) override {}
+  void set_status(OM::EdgeHandle, const OM::Attributes::StatusInfo&) override {}
+  void set_normal(OM::FaceHandle, const OM::Vec3f&) override {}
+  void set_normal(OM::FaceHandle, const OM::Vec3d&) override {}
+  void set_color(OM::FaceHandle, const OM::Vec3uc&) override {}
+  void set_color(OM::FaceHandle, const OM::Vec4uc&) override {}
+  void set_color(OM::FaceHandle, const OM::Vec3f&) override {}
+  void set_color(OM::FaceHandle, const OM::Vec4f&) override {}
+  void set_status(OM::FaceHandle, const OM::Attributes::StatusInfo&) override {}
+  void add_texture_information(int, std::string) override {}
+
+ private:
+  RawMesh& raw_;
+};
+
+// OpenMesh's reader objects keep per-file state in members, so one instance must not
+// parse two files at once. Each set below is used by one thread at a time; sets are
+// created on demand and never destroyed (each constructor registers the reader with
+// OpenMesh's IOManager, which keeps the pointer).
+struct ReaderSet {
+  OMIO::_OBJReader_ obj;
+  OMIO::_OFFReader_ off;
+  OMIO::_PLYReader_ ply;
+  OMIO::_STLReader_ stl;
+  OMIO::BaseReader* for_extension(const std::string& ext) {
+    if (ext == "obj") return &obj;
+    if (ext == "off") return &off;
+    if (ext == "ply") return &ply;
+    if (ext == "stl" || ext == "stla" || ext == "stlb") return &stl;
+    return nullptr;
+  }
+};
+
+class ReaderPool {
+ public:
+  ReaderSet* acquire() {
+    std::lock_guard lock(mutex_);
+    if (free_.empty()) {
+      ::omerr().disable();  // readers print to omerr; problems are reported as findings
+      ::omlog().disable();
+      ::omout().disable();
+      free_.push_back(new ReaderSet());  // registers with IOManager: under our lock
+    }
+    ReaderSet* set = free_.back();
+    free_.pop_back();
+    return set;
+  }
+  void release(ReaderSet* set) {
+    std::lock_guard lock(mutex_);
+    free_.push_back(set);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<ReaderSet*> free_;
+};
+
+ReaderPool& reader_pool() {
+  static ReaderPool* pool = new ReaderPool();  // never destroyed: readers outlive main
+  return *pool;
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// One point per line: "x y z" (further columns, e.g. normals, ignored); '#' comments.
+RawMesh read_xyz(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "cannot open the file for reading");
+  RawMesh raw;
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream fields(line);
+    std::string token;
+    double xyz[3];
+    for (double& value : xyz) {
+      if (!(fields >> token)) {
+        throw InputError(path.string(), "line " + std::to_string(line_number) +
+                                            ": expected three coordinates");
+      }
+      char* end = nullptr;
+      value = std::strtod(token.c_str(), &end);
+      if (end == token.c_str() || *end != '\0') {
+        throw InputError(path.string(), "line " + std::to_string(line_number) +
+                                            ": '" + token + "' is not a number");
+      }
+    }
+    raw.points.emplace_back(xyz[0], xyz[1], xyz[2]);
+  }
+  return raw;
+}
+
+// OpenMesh's text readers skip a vertex whose coordinates do not parse ("nan", "1,5",
+// "inf"), which later shows up as a confusing bad index. When a read looks wrong, scan the
+// vertex records ourselves to name the line and the token. Returns an empty string when
+// every vertex record holds three finite numbers.
+std::string diagnose_vertex_records(const std::filesystem::path& path, const std::string& ext) {
+  std::ifstream in(path);
+  std::string line;
+  int line_number = 0;
+  long off_vertices_left = -1;  // OFF: vertex lines still expected after the header
+  bool off_header_done = false;
+  auto check_numbers = [&](std::istringstream& fields) -> std::string {
+    for (int k = 0; k < 3; ++k) {
+      std::string token;
+      if (!(fields >> token)) return "line " + std::to_string(line_number) + ": a vertex needs three coordinates";
+      char* end = nullptr;
+      const double value = std::strtod(token.c_str(), &end);
+      if (end == token.c_str() || *end != '\0')
+        return "line " + std::to_string(line_number) + ": '" + token + "' is not a number";
+      if (!std::isfinite(value))
+        return "line " + std::to_string(line_number) + ": non-finite coordinate '" + token + "' (NaN or Inf)";
+    }
+    return {};
+  };
+  while (std::getline(in, line)) {
+    ++line_number;
+    std::istringstream fields(line);
+    std::string head;
+    if (!(fields >> head) || head[0] == '#') continue;
+    if (ext == "obj") {
+      if (head != "v") continue;
+      if (auto problem = check_numbers(fields); !problem.empty()) return problem;
+    } else if (ext == "off") {
+      if (!off_header_done) {
+        if (head.find("OFF") != std::string::npos) {
+          if (!(fields >> off_vertices_left)) continue;  // counts on the next line
+        } else {
+          off_vertices_left = std::strtol(head.c_str(), nullptr, 10);
+        }
+        off_header_done = true;
+        continue;
+      }
+      if (off_vertices_left-- <= 0) break;
+      std::istringstream again(line);
+      if (auto problem = check_numbers(again); !problem.empty()) return problem;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+const std::vector<std::string>& supported_mesh_extensions() {
+  static const std::vector<std::string> extensions = {"obj", "off", "ply", "stl", "xyz"};
+  return extensions;
+}
+
+bool is_supported_mesh_extension(const std::string& extension) {
+  const auto& all = supported_mesh_extensions();
+  return std::find(all.begin(), all.end(), extension) != all.end();
+}
+
+RawMesh read_raw_mesh(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw InputError(path.string(), "no such file");
+  if (std::filesystem::is_directory(status))
+    throw InputError(path.string(), "is a directory, not a mesh file");
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(path.string(), "is not a regular file");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InputError(path.string(), "cannot open the file for reading");
+    if (probe.peek() == std::ifstream::traits_type::eof())
+      throw InputError(path.string(), "the file is empty");
+  }
+
+  const std::string ext = lower_extension(path);
+  if (ext == "xyz") return read_xyz(path);
+  if (!is_supported_mesh_extension(ext)) {
+    throw InputError(path.string(), "unknown mesh format '." + ext +
+                                        "' (supported: .obj .off .ply .stl .xyz)");
+  }
+
+  RawMesh raw;
+  RawImporter importer(raw);
+  OMIO::Options options;
+  ReaderSet* readers = reader_pool().acquire();
+  bool ok = false;
+  try {
+    ok = readers->for_extension(ext)->read(path.string(), importer, options);
+  } catch (const std::exception& e) {
+    reader_pool().release(readers);
+    throw InputError(path.string(), std::string("cannot parse the file: ") + e.what());
+  }
+  reader_pool().release(readers);
+  const bool bad_index = std::any_of(raw.triangles.begin(), raw.triangles.end(), [&](const auto& t) {
+    return std::any_of(t.begin(), t.end(), [&](int v) { return v < 0 || v >= static_cast<int>(raw.points.size()); });
+  });
+  if ((!ok || raw.points.empty() || bad_index) && (ext == "obj" || ext == "off")) {
+    if (auto problem = diagnose_vertex_records(path, ext); !problem.empty())
+      throw InputError(path.string(), problem);
+  }
+  if (!ok) throw InputError(path.string(), "cannot parse the file as ." + ext);
+  if (raw.points.empty())
+    throw InputError(path.string(), "no vertices could be read: not a valid ." + ext + " file, or an empty mesh");
+  return raw;
+}
+
+void write_obj(const std::filesystem::path& path, const Mesh& mesh) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out.precision(9);
+    for (Eigen::Index v = 0; v < mesh.V.rows(); ++v)
+      out << "v " << mesh.V(v, 0) << ' ' << mesh.V(v, 1) << ' ' << mesh.V(v, 2) << '\n';
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+      out << "f " << mesh.F(f, 0) + 1 << ' ' << mesh.F(f, 1) + 1 << ' ' << mesh.F(f, 2) + 1 << '\n';
+  });
+}
+
+}  // namespace bsc

@@ -1,0 +1,33 @@
+#pragma once
+// Reading meshes (OBJ, OFF, PLY, STL through OpenMesh; XYZ point sets) into raw
+// arrays, before validation. See validation.h for what is checked on load.
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh.h"
+
+namespace bsc {
+
+// What a file holds, as written: indices are not checked yet.
+struct RawMesh {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int, 3>> triangles;  // polygons fan-triangulated
+  int polygons_triangulated = 0;              // input faces with more than 3 corners
+  int short_faces = 0;                        // input faces with fewer than 3 corners
+};
+
+// File extensions the readers understand, lower case without the dot.
+bool is_supported_mesh_extension(const std::string& extension);
+const std::vector<std::string>& supported_mesh_extensions();
+
+// Reads a file. Throws InputError naming the file when it is missing, not a regular file,
+// unreadable, of an unknown format or cannot be parsed. Safe to call from several
+// threads at once (each thread parses with its own reader instances).
+RawMesh read_raw_mesh(const std::filesystem::path& path);
+
+// Writes a triangle mesh (or a point set) as OBJ, to a temporary file renamed into place.
+void write_obj(const std::filesystem::path& path, const Mesh& mesh);
+
+}  // namespace bsc

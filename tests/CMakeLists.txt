@@ -1,0 +1,33 @@
+include(GoogleTest)
+
+# Generated shapes and paths shared by every test.
+file(GLOB BSC_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(bsc_test_support STATIC ${BSC_TEST_SUPPORT_SOURCES})
+target_include_directories(bsc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(bsc_test_support PUBLIC bsc_pipeline GTest::gtest)
+target_compile_definitions(bsc_test_support PUBLIC
+  BSC_SHARED_DIR="${BSC_SHARED_DIR}"
+  BSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  BSC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  BSC_CLI_PATH="$<TARGET_FILE:bsc>")
+
+# One executable per test_*.cpp. Files named test_*threads*.cpp carry the label
+# "threads" (the ThreadSanitizer job runs those); test_*viewer*/engine* need the engine.
+file(GLOB BSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(source ${BSC_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  if(NOT BSC_BUILD_VIEWER AND (name MATCHES "engine" OR name MATCHES "viewer"))
+    continue()
+  endif()
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE bsc_test_support GTest::gtest_main)
+  if(name MATCHES "engine" OR name MATCHES "viewer")
+    target_link_libraries(${name} PRIVATE bsc_engine)
+  endif()
+  add_dependencies(${name} bsc)
+  set(labels unit)
+  if(name MATCHES "threads")
+    list(APPEND labels threads)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,228 @@
+// Loaders: every format on generated meshes, validation findings on crafted files, the
+// real data when it is present.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "errors.h"
+#include "mesh_io.h"
+#include "test_support.h"
+#include "validation.h"
+
+namespace bsc {
+namespace {
+
+bool has_finding(const MeshReport& r, const std::string& code) {
+  for (const auto& f : r.findings)
+    if (f.code == code) return true;
+  return false;
+}
+
+void write_off(const std::filesystem::path& p, const Mesh& m) {
+  std::ofstream out(p);
+  out << "OFF\n" << m.V.rows() << ' ' << m.F.rows() << " 0\n";
+  for (int v = 0; v < m.V.rows(); ++v) out << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
+  for (int f = 0; f < m.F.rows(); ++f) out << "3 " << m.F(f, 0) << ' ' << m.F(f, 1) << ' ' << m.F(f, 2) << '\n';
+}
+
+void write_ply_binary(const std::filesystem::path& p, const Mesh& m) {
+  std::ofstream out(p, std::ios::binary);
+  out << "ply\nformat binary_little_endian 1.0\nelement vertex " << m.V.rows()
+      << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << m.F.rows()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int v = 0; v < m.V.rows(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      const float x = static_cast<float>(m.V(v, k));
+      out.write(reinterpret_cast<const char*>(&x), 4);
+    }
+  for (int f = 0; f < m.F.rows(); ++f) {
+    const unsigned char three = 3;
+    out.write(reinterpret_cast<const char*>(&three), 1);
+    for (int k = 0; k < 3; ++k) {
+      const int i = m.F(f, k);
+      out.write(reinterpret_cast<const char*>(&i), 4);
+    }
+  }
+}
+
+void write_stl_ascii(const std::filesystem::path& p, const Mesh& m) {
+  std::ofstream out(p);
+  out << "solid test\n";
+  for (int f = 0; f < m.F.rows(); ++f) {
+    out << "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k)
+      out << "vertex " << m.V(m.F(f, k), 0) << ' ' << m.V(m.F(f, k), 1) << ' ' << m.V(m.F(f, k), 2) << '\n';
+    out << "endloop\nendfacet\n";
+  }
+  out << "endsolid test\n";
+}
+
+class EveryFormat : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryFormat, ReadsAGeneratedSphereBackExactly) {
+  const Mesh sphere = test::icosphere(2);
+  test::TempDir dir;
+  const auto path = dir / ("sphere." + GetParam());
+  if (GetParam() == "obj") write_obj(path, sphere);
+  if (GetParam() == "off") write_off(path, sphere);
+  if (GetParam() == "ply") write_ply_binary(path, sphere);
+  if (GetParam() == "stl") write_stl_ascii(path, sphere);
+  const LoadedMesh loaded = load_mesh(path);
+  EXPECT_EQ(loaded.mesh.num_vertices(), sphere.num_vertices());
+  EXPECT_EQ(loaded.mesh.num_faces(), sphere.num_faces());
+  EXPECT_EQ(loaded.report.stats.components, 1);
+  ASSERT_TRUE(loaded.report.stats.genus.has_value());
+  EXPECT_EQ(*loaded.report.stats.genus, 0);
+  EXPECT_TRUE(loaded.report.stats.closed);
+  EXPECT_FALSE(loaded.report.has_errors());
+  EXPECT_NEAR(surface_area(loaded.mesh.V, loaded.mesh.F), surface_area(sphere.V, sphere.F), 1e-4);
+  if (GetParam() != "stl") {  // STL has no shared vertices: its order is the reader's
+    EXPECT_LT((loaded.mesh.V - sphere.V).cwiseAbs().maxCoeff(), 1e-5);
+    EXPECT_EQ(loaded.mesh.F, sphere.F);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, EveryFormat, ::testing::Values("obj", "off", "ply", "stl"));
+
+TEST(Validation, TorusHasGenusOne) {
+  const Mesh t = test::torus(24, 12, 1.0, 0.3);
+  test::TempDir dir;
+  write_obj(dir / "torus.obj", t);
+  const auto loaded = load_mesh(dir / "torus.obj");
+  ASSERT_TRUE(loaded.report.stats.genus);
+  EXPECT_EQ(*loaded.report.stats.genus, 1);
+  EXPECT_TRUE(loaded.report.stats.closed);
+}
+
+TEST(Validation, GridIsOpenWithOneBoundaryLoop) {
+  const Mesh g = test::grid(8);
+  test::TempDir dir;
+  write_obj(dir / "grid.obj", g);
+  const auto loaded = load_mesh(dir / "grid.obj");
+  EXPECT_FALSE(loaded.report.stats.closed);
+  EXPECT_EQ(loaded.report.stats.boundary_loops, 1);
+  EXPECT_EQ(*loaded.report.stats.genus, 0);
+  EXPECT_TRUE(has_finding(loaded.report, "boundary"));
+}
+
+TEST(Validation, KeepsTheLargestComponentAndWarns) {
+  Mesh big = test::icosphere(2), small = test::icosphere(0, 0.1);
+  Mesh both;
+  both.V.resize(big.V.rows() + small.V.rows(), 3);
+  both.V << small.V.array() + 5.0, big.V;  // small first, so kept indices must shift
+  both.F.resize(big.F.rows() + small.F.rows(), 3);
+  both.F << small.F, big.F.array() + static_cast<int>(small.V.rows());
+  test::TempDir dir;
+  write_obj(dir / "two.obj", both);
+  const auto loaded = load_mesh(dir / "two.obj");
+  EXPECT_EQ(loaded.report.stats.components, 2);
+  EXPECT_TRUE(has_finding(loaded.report, "multiple_components"));
+  EXPECT_EQ(loaded.mesh.num_vertices(), big.num_vertices());
+  EXPECT_EQ(loaded.mesh.num_faces(), big.num_faces());
+  EXPECT_EQ(loaded.file_index.front(), small.num_vertices());
+  EXPECT_LT((loaded.mesh.V - big.V).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(Validation, FlipsAnInwardClosedSurface) {
+  Mesh s = test::icosphere(1);
+  s.F.col(1).swap(s.F.col(2));
+  test::TempDir dir;
+  write_obj(dir / "inward.obj", s);
+  const auto loaded = load_mesh(dir / "inward.obj");
+  EXPECT_TRUE(has_finding(loaded.report, "inward_orientation"));
+  EXPECT_GT(signed_volume(loaded.mesh.V, loaded.mesh.F), 0);
+}
+
+TEST(Validation, PolygonsAreTriangulated) {
+  test::TempDir dir;
+  test::write_text(dir / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  const auto loaded = load_mesh(dir / "quad.obj");
+  EXPECT_EQ(loaded.mesh.num_faces(), 2);
+  EXPECT_TRUE(has_finding(loaded.report, "polygons"));
+}
+
+TEST(Validation, PointSetAcceptedOnlyWhenAsked) {
+  const auto path = test::test_data("bad/only_vertices.obj");
+  EXPECT_THROW(load_mesh(path), InputError);
+  LoadOptions options;
+  options.allow_point_set = true;
+  const auto loaded = load_mesh(path, options);
+  EXPECT_EQ(loaded.mesh.num_vertices(), 5);
+  EXPECT_TRUE(loaded.mesh.is_point_set());
+}
+
+TEST(Validation, RepairRemovesDegenerateFacesOnlyWhenAllowed) {
+  const auto path = test::test_data("bad/zero_area_face.obj");
+  LoadOptions strict;
+  strict.repair = false;
+  EXPECT_THROW(load_mesh(path, strict), InputError);
+  const auto repaired = load_mesh(path);  // repair is the default for the pipeline
+  EXPECT_EQ(repaired.mesh.num_faces(), 4);
+  EXPECT_TRUE(has_finding(repaired.report, "degenerate_faces"));
+}
+
+// Every crafted bad file triggers its own finding (or read error) with a clear message.
+struct BadFile {
+  const char* file;
+  const char* expect;  // finding code, or a phrase of the read error
+};
+
+class BadCorpus : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadCorpus, IsRefusedWithItsProblemNamed) {
+  const auto path = test::test_data(std::string("bad/") + GetParam().file);
+  std::string message;
+  MeshReport report;
+  try {
+    report = inspect_mesh(read_raw_mesh(path), path.string());
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  if (message.empty()) {
+    EXPECT_TRUE(report.has_errors()) << GetParam().file;
+    EXPECT_TRUE(has_finding(report, GetParam().expect)) << GetParam().file << ": " << report.first_error();
+    EXPECT_THROW(load_mesh(path, LoadOptions{.repair = false}), InputError);
+  } else {
+    EXPECT_NE(message.find(GetParam().expect), std::string::npos) << message;
+    EXPECT_NE(message.find(path.string()), std::string::npos) << "message must name the file: " << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, BadCorpus,
+    ::testing::Values(BadFile{"empty.obj", "empty"}, BadFile{"truncated.ply", "cannot parse"},
+                      BadFile{"text_garbage.obj", "no vertices"}, BadFile{"binary_junk.off", "no vertices"},
+                      BadFile{"binary_junk.stl", "no vertices"}, BadFile{"truncated_binary.stl", "no vertices"},
+                      BadFile{"nan.obj", "non-finite"}, BadFile{"inf.off", "non-finite"},
+                      BadFile{"index_out_of_range.obj", "index_out_of_range"},
+                      BadFile{"negative_index.off", "index_out_of_range"},
+                      BadFile{"non_manifold_edge.obj", "non_manifold_edge"},
+                      BadFile{"non_manifold_vertex.obj", "non_manifold_vertex"},
+                      BadFile{"zero_area_face.obj", "degenerate_faces"},
+                      BadFile{"repeated_corner.off", "degenerate_faces"},
+                      BadFile{"only_vertices.obj", "no_faces"}, BadFile{"duplicate_face.obj", "duplicate_faces"},
+                      BadFile{"inconsistent_orientation.obj", "inconsistent_orientation"},
+                      BadFile{"a_directory.obj", "is a directory"}, BadFile{"unknown_format.dat", "unknown mesh format"},
+                      BadFile{"bad_number.xyz", "not a number"}, BadFile{"no_such_file.obj", "no such file"}));
+
+TEST(RealData, CraneFrameZero) {
+  BSC_REQUIRE_SHARED(path, "vlasic-crane/mesh_0000.obj");
+  const auto loaded = load_mesh(path);
+  EXPECT_EQ(loaded.mesh.num_vertices(), 10002);
+  EXPECT_EQ(loaded.mesh.num_faces(), 20000);
+  EXPECT_EQ(loaded.report.stats.components, 1);
+  EXPECT_EQ(*loaded.report.stats.genus, 0);
+  EXPECT_TRUE(loaded.report.stats.closed);
+  EXPECT_TRUE(loaded.report.findings.empty());
+}
+
+TEST(RealData, CesiumManFrameZero) {
+  BSC_REQUIRE_SHARED(path, "cesiumman/frames/frame_000.obj");
+  const auto loaded = load_mesh(path);
+  EXPECT_EQ(loaded.mesh.num_vertices(), 2338);
+  EXPECT_EQ(loaded.mesh.num_faces(), 4672);
+  EXPECT_TRUE(loaded.report.stats.closed);
+}
+
+}  // namespace
+}  // namespace bsc
