@@ -1,0 +1,46 @@
+#pragma once
+// A joint skeleton: named joints in a tree (parent index, -1 for the root), with positions.
+// File format (as ../shared/data/cesiumman/source_skeleton.json):
+//   {"joints": [{"name": "pelvis", "parent": -1, "position": [x, y, z]}, ...]}
+// optionally with "vertex_joint": [j0, j1, ...] (each source vertex's joint).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh.h"
+
+namespace bsc {
+
+struct Joint {
+  std::string name;
+  int parent = -1;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+struct Skeleton {
+  std::vector<Joint> joints;
+  int size() const { return static_cast<int>(joints.size()); }
+  std::vector<int> parents() const;
+  // Joint positions as rows.
+  Vertices positions() const;
+  void set_positions(const Vertices& P);
+  // Children lists and a root-first order (every parent before its children).
+  std::vector<std::vector<int>> children() const;
+  std::vector<int> topological_order() const;
+};
+
+// Checks the hierarchy: exactly one root, parents in range, no cycle, unique names.
+// Returns an empty string when valid, else the problem.
+std::string validate_hierarchy(const std::vector<int>& parents);
+
+// Reads a skeleton file; throws InputError naming the file on malformed JSON, missing
+// fields, a bad parent or a cycle. `vertex_joint` (may be null) receives the optional
+// per-vertex joint array.
+Skeleton read_skeleton(const std::filesystem::path& path, std::vector<int>* vertex_joint = nullptr);
+
+// Serialises a skeleton (and, when given, each vertex's joint) as the file format.
+std::string skeleton_to_json(const Skeleton& skeleton, const std::vector<int>* vertex_joint = nullptr);
+void write_skeleton(const std::filesystem::path& path, const Skeleton& skeleton,
+                    const std::vector<int>* vertex_joint = nullptr);
+
+}  // namespace bsc
