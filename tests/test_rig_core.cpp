@@ -1,0 +1,176 @@
+// Rig building blocks: Procrustes, skeleton transfer, bone regions, skinning weights,
+// bone transforms — on a synthetic articulated body with known joints.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <numeric>
+
+#include "bone_transforms.h"
+#include "procrustes.h"
+#include "rig.h"
+#include "skinning.h"
+#include "test_support.h"
+#include "transfer.h"
+
+namespace bsc {
+namespace {
+
+Eigen::Matrix3d axis_angle(double degrees, Eigen::Vector3d axis) {
+  return Eigen::AngleAxisd(degrees * M_PI / 180.0, axis.normalized()).toRotationMatrix();
+}
+
+TEST(Procrustes, RecoversARotationIncludingTwist) {
+  // Points around a bone along y: a twist about y is only visible through them.
+  const Mesh tube = test::capsule(1.0, 0.2, 6, 16);
+  const Eigen::Matrix3d R = axis_angle(35, {0, 1, 0}) * axis_angle(20, {1, 0, 0.3});
+  const Eigen::Vector3d t(0.3, -1.0, 2.0);
+  Vertices B = (tube.V * R.transpose()).rowwise() + t.transpose();
+  Eigen::Vector3d ca, cb;
+  const Eigen::Matrix3d found = best_rotation_about_centroids(tube.V, B, {}, &ca, &cb);
+  EXPECT_LT((found - R).norm(), 1e-9);
+  EXPECT_LT((cb - (R * ca + t)).norm(), 1e-9);
+  // A reflection is never returned.
+  Vertices mirrored = tube.V;
+  mirrored.col(0) *= -1;
+  EXPECT_GT(best_rotation_about_centroids(tube.V, mirrored, {}, nullptr, nullptr).determinant(), 0.99);
+}
+
+// A three-joint chain along y inside a capsule; the upper half bends at the middle joint.
+struct Arm {
+  Mesh mesh;
+  Skeleton skeleton;
+  std::vector<int> vertex_joint;
+};
+
+Arm make_arm() {
+  Arm arm;
+  arm.mesh = test::capsule(2.0, 0.15, 8, 24);
+  for (int j = 0; j < 3; ++j) {
+    Joint joint;
+    joint.name = "j";
+    joint.name += std::to_string(j);
+    joint.parent = j - 1;
+    joint.position = Eigen::Vector3d(0, 1.0 * j, 0);
+    arm.skeleton.joints.push_back(joint);
+  }
+  for (int i = 0; i < arm.mesh.num_vertices(); ++i) {
+    const double y = arm.mesh.V(i, 1);
+    arm.vertex_joint.push_back(y < 0.5 ? 0 : (y < 1.5 ? 1 : 2));
+  }
+  return arm;
+}
+
+// Bends everything above y = 1 by `bend` about z through the middle joint, then twists
+// it about its own axis by `twist`.
+Vertices pose_arm(const Vertices& V, const Eigen::Matrix3d& upper) {
+  Vertices out = V;
+  const Eigen::Vector3d pivot(0, 1, 0);
+  for (int i = 0; i < V.rows(); ++i)
+    if (V(i, 1) > 1.0) out.row(i) = (upper * (V.row(i).transpose() - pivot) + pivot).transpose();
+  return out;
+}
+
+TEST(Transfer, RigidMotionMovesJointsExactly) {
+  const Arm arm = make_arm();
+  const Eigen::Matrix3d R = axis_angle(70, {1, 2, 3});
+  const Eigen::Vector3d t(1, 2, 3);
+  const Vertices moved = (arm.mesh.V * R.transpose()).rowwise() + t.transpose();
+  std::vector<int> identity(arm.mesh.num_vertices());
+  std::iota(identity.begin(), identity.end(), 0);
+  const auto groups = joint_groups(arm.skeleton, arm.mesh.V, arm.vertex_joint);
+  const Vertices source_joints = transfer_joints(groups, identity, arm.mesh.V);
+  const Vertices target_joints = transfer_joints(groups, identity, moved);
+  for (int j = 0; j < 3; ++j)
+    EXPECT_LT((target_joints.row(j).transpose() - (R * source_joints.row(j).transpose() + t)).norm(), 1e-9);
+}
+
+TEST(Transfer, BentArmJointsLandNearTheTrueJoints) {
+  Arm arm = make_arm();
+  // Groups as rings around each joint (the joint-to-surface map a skeleton stage gives).
+  for (int i = 0; i < arm.mesh.num_vertices(); ++i) {
+    const double y = arm.mesh.V(i, 1);
+    arm.vertex_joint[i] = std::abs(y - 1.0) < 0.1 ? 1 : (y < 1.0 ? 0 : 2);
+  }
+  const Eigen::Matrix3d upper = axis_angle(60, {0, 0, 1});
+  const Vertices posed = pose_arm(arm.mesh.V, upper);
+  std::vector<int> identity(arm.mesh.num_vertices());
+  std::iota(identity.begin(), identity.end(), 0);
+  const auto groups = joint_groups(arm.skeleton, arm.mesh.V, arm.vertex_joint);
+  const Vertices joints = transfer_joints(groups, identity, posed);
+  // The middle joint's ring straddles the bend: its centroid stays within a fraction of
+  // the limb radius of the true joint.
+  EXPECT_LT((joints.row(1).transpose() - Eigen::Vector3d(0, 1, 0)).norm(), 0.3 * 0.15);
+}
+
+TEST(Transfer, OutliersInAGroupDoNotDragTheJoint) {
+  Vertices ring(40, 3);
+  for (int i = 0; i < 40; ++i) ring.row(i) << std::cos(i * 0.157), 0.0, std::sin(i * 0.157);
+  ring.row(3) << 50, 50, 50;  // a mis-mapped vertex
+  ring.row(7) << -40, 10, 0;
+  Eigen::Vector3d inlier_mean = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 40; ++i) {
+    if (i != 3 && i != 7) inlier_mean += ring.row(i).transpose() / 38.0;
+  }
+  EXPECT_LT((robust_centroid(ring, 2.5) - inlier_mean).norm(), 1e-12);
+  EXPECT_GT(ring.colwise().mean().norm(), 1.0);
+}
+
+TEST(Skinning, WeightsSumToOneWithAtMostFourAndBlendAtBorders) {
+  const Arm arm = make_arm();
+  const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
+  // Below the middle joint the first bone drives, above it the second.
+  for (int i = 0; i < arm.mesh.num_vertices(); ++i) {
+    const double y = arm.mesh.V(i, 1);
+    if (y < 0.9) {
+      EXPECT_EQ(region[i], 0) << y;
+    }
+    if (y > 1.1 && y < 1.9) {
+      EXPECT_EQ(region[i], 1) << y;
+    }
+  }
+  const SkinWeights w = skin_weights_by_diffusion(arm.mesh.V, arm.mesh.F, region, 3);
+  int blended = 0;
+  for (int i = 0; i < w.num_vertices(); ++i) {
+    EXPECT_NEAR(w.weights.row(i).sum(), 1.0, 1e-12);
+    EXPECT_GE(w.weights.row(i).minCoeff(), 0.0);
+    int nonzero = 0;
+    for (int k = 0; k < kMaxInfluences; ++k) nonzero += w.weights(i, k) > 0;
+    EXPECT_LE(nonzero, 4);
+    if (std::abs(arm.mesh.V(i, 1) - 1.0) < 0.02 && nonzero >= 2) ++blended;
+  }
+  EXPECT_GT(blended, 0) << "weights must blend across the region border";
+  // Smoothness: far from a border a vertex is driven by its own bone alone (almost).
+  for (int i = 0; i < w.num_vertices(); ++i)
+    if (std::abs(arm.mesh.V(i, 1) - 0.5) < 0.05) {
+      EXPECT_GT(w.weights.row(i).maxCoeff(), 0.95);
+    }
+}
+
+TEST(BoneTransforms, RecoverBendAndTwistAndReproduceThePose) {
+  const Arm arm = make_arm();
+  const Eigen::Matrix3d upper = axis_angle(50, {0, 0, 1}) * axis_angle(40, {0, 1, 0});  // bend after twist
+  const Vertices posed = pose_arm(arm.mesh.V, upper);
+  const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
+  Vertices joints = arm.skeleton.positions();
+  joints.row(2) = (upper * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0)).transpose();
+  const auto global = bone_transforms(arm.skeleton, arm.mesh.V, posed, region, joints);
+  EXPECT_LT((global[0].rotation.toRotationMatrix() - Eigen::Matrix3d::Identity()).norm(), 1e-6);
+  EXPECT_LT((global[1].rotation.toRotationMatrix() - upper).norm(), 1e-6);
+  Rig rig;
+  rig.bind_mesh = arm.mesh;
+  rig.skeleton = arm.skeleton;
+  Eigen::MatrixXd onehot = Eigen::MatrixXd::Zero(arm.mesh.num_vertices(), 3);
+  for (int i = 0; i < arm.mesh.num_vertices(); ++i) onehot(i, region[i]) = 1;
+  rig.weights = top_influences(onehot);
+  EXPECT_EQ(validate_rig(rig), "");
+  const Vertices skinned = skin_vertices(rig, global);
+  EXPECT_LT((skinned - posed).rowwise().norm().maxCoeff(), 1e-6);
+  // Local transforms recompose to the globals.
+  const auto local = local_transforms(rig.skeleton, global);
+  const RigidTransform g2 = global[1] * local[2];
+  EXPECT_LT((g2.translation - global[2].translation).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace bsc
