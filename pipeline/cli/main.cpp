@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "atomic_file.h"
+#include "cli_support.h"
 #include "commands.h"
 #include "errors.h"
 
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  bsc::cli::install_interrupt_handlers();
   try {
     return run ? run() : 2;
   } catch (const bsc::InputError& e) {
