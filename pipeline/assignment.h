@@ -1,0 +1,35 @@
+#pragma once
+// Dense correspondence as an assignment between two embedded point sets (paper eq. 6-7):
+// the map minimising the summed distance between each source point and its image,
+// solved as a min-cost flow over candidate edges from k-d trees (a dense n x n graph is
+// out of reach at 10k vertices).
+#include <Eigen/Core>
+#include <vector>
+
+#include "flow/min_cost_flow.h"
+
+namespace bsc {
+
+struct AssignmentOptions {
+  // Candidate targets per source point (and candidate sources per target point).
+  int candidates = 8;
+  FlowAlgorithm algorithm = FlowAlgorithm::NetworkSimplex;
+};
+
+struct AssignmentStats {
+  int arcs = 0;
+  int unmatched = 0;      // source points the flow left to the overflow (then given their nearest)
+  double mean_cost = 0;   // mean embedding distance of the final map
+  int capacity = 1;       // how many source points one target point may take
+};
+
+// Rows of `source` and `target` are points of the same dimension. Returns, for every
+// source row, a target row. When there are at least as many targets as sources the map
+// is injective; otherwise each target takes at most ceil(n_s / n_t) sources.
+std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target,
+                                     const AssignmentOptions& options = {}, AssignmentStats* stats = nullptr);
+
+// Nearest target row of every source row (the greedy map the flow improves on).
+std::vector<int> nearest_assignment(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target);
+
+}  // namespace bsc

@@ -1,0 +1,31 @@
+#pragma once
+// Nearest-neighbour queries on a set of points of any dimension (nanoflann k-d tree).
+// The points are copied into the tree, so the caller's matrix may go away.
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+namespace bsc {
+
+class KdTree {
+ public:
+  // points: n x d, one point per row.
+  explicit KdTree(const Eigen::MatrixXd& points);
+  ~KdTree();
+  KdTree(KdTree&&) noexcept;
+  KdTree& operator=(KdTree&&) noexcept;
+
+  int size() const;
+  int dimension() const;
+  // The k nearest points to `query` (d values): indices and squared distances, nearest first.
+  void nearest(const double* query, int k, std::vector<int>& indices, std::vector<double>& squared_distances) const;
+  int nearest(const double* query) const;
+  // Every point within `radius` of `query`, nearest first.
+  void within(const double* query, double radius, std::vector<int>& indices, std::vector<double>& squared_distances) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bsc

@@ -1,0 +1,29 @@
+#pragma once
+// The files `bsc rig` writes: skeletons.json (the consistent skeleton of every frame) and
+// report.json (timings, decisions and quality figures).
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "job.h"
+
+namespace bsc {
+
+// {"joints": [{"name", "parent"}], "source": [[x,y,z], ...],
+//  "frames": [{"file": path, "positions": [[x,y,z], ...]}, ...]} in input order, one entry
+// per frame that was processed.
+nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames);
+
+struct SkeletonSequence {
+  std::vector<std::string> names;
+  std::vector<int> parents;
+  Vertices source;
+  std::vector<std::string> files;
+  std::vector<Vertices> frames;
+};
+// Reads skeletons.json; throws InputError naming the file when malformed.
+SkeletonSequence read_skeletons_json(const std::filesystem::path& path);
+
+}  // namespace bsc

@@ -1,0 +1,90 @@
+// Min-cost-flow assignment between embedded point sets.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "assignment.h"
+#include "flow/min_cost_flow.h"
+
+namespace bsc {
+namespace {
+
+TEST(MinCostFlow, SolvesASmallTransportationProblem) {
+  // Two suppliers, two consumers; the cheap crossing arcs win.
+  std::vector<FlowArc> arcs = {{0, 2, 5, 10}, {0, 3, 5, 1}, {1, 2, 5, 1}, {1, 3, 5, 10}};
+  const auto r = solve_min_cost_flow(4, {3, 2, -2, -3}, arcs);
+  ASSERT_TRUE(r.feasible);
+  EXPECT_EQ(r.flow[1], 3);
+  EXPECT_EQ(r.flow[2], 2);
+  EXPECT_EQ(r.total_cost, 5);
+  const auto cs = solve_min_cost_flow(4, {3, 2, -2, -3}, arcs, FlowAlgorithm::CostScaling);
+  EXPECT_EQ(cs.total_cost, 5);
+}
+
+TEST(MinCostFlow, ReportsInfeasibility) {
+  const auto r = solve_min_cost_flow(2, {2, -2}, {{0, 1, 1, 0}});
+  EXPECT_FALSE(r.feasible);
+}
+
+TEST(Assignment, RecoversAPermutationAndIsInjective) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  const int n = 3000;
+  Eigen::MatrixXd source(n, 6);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 6; ++d) source(i, d) = normal(rng);
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  Eigen::MatrixXd target(n, 6);
+  for (int i = 0; i < n; ++i) target.row(perm[i]) = source.row(i) + 0.01 * Eigen::RowVectorXd::NullaryExpr(6, [&] { return normal(rng); });
+  AssignmentStats stats;
+  const auto map = min_cost_assignment(source, target, {}, &stats);
+  int correct = 0;
+  for (int i = 0; i < n; ++i) correct += map[i] == perm[i];
+  EXPECT_EQ(correct, n);
+  EXPECT_EQ(std::set<int>(map.begin(), map.end()).size(), static_cast<size_t>(n));
+  EXPECT_EQ(stats.unmatched, 0);
+}
+
+TEST(Assignment, FlowIsOneToOneWhereGreedyIsNot) {
+  // Independent random sets: greedy nearest piles several sources onto one target, the
+  // flow keeps the map one-to-one (widening candidates where the first lists run out).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  const int n = 500;
+  Eigen::MatrixXd source(n, 2), target(n, 2);
+  for (int i = 0; i < n; ++i) {
+    source.row(i) << u(rng), u(rng);
+    target.row(i) << u(rng) * 0.5 + (i % 2) * 0.5, u(rng);
+  }
+  const auto flow = min_cost_assignment(source, target, {16});
+  const auto greedy = nearest_assignment(source, target);
+  EXPECT_EQ(std::set<int>(flow.begin(), flow.end()).size(), static_cast<size_t>(n));
+  EXPECT_LT(std::set<int>(greedy.begin(), greedy.end()).size(), static_cast<size_t>(n));
+}
+
+TEST(Assignment, UnequalCountsRespectCapacity) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::MatrixXd source(1000, 3), target(400, 3);
+  for (int i = 0; i < 1000; ++i) source.row(i) << u(rng), u(rng), u(rng);
+  for (int i = 0; i < 400; ++i) target.row(i) << u(rng), u(rng), u(rng);
+  AssignmentStats stats;
+  const auto map = min_cost_assignment(source, target, {}, &stats);
+  EXPECT_EQ(stats.capacity, 3);
+  std::vector<int> load(400, 0);
+  for (int j : map) {
+    ASSERT_GE(j, 0);
+    ASSERT_LT(j, 400);
+    ++load[j];
+  }
+  EXPECT_EQ(stats.unmatched, 0);
+  EXPECT_LE(*std::max_element(load.begin(), load.end()), 3);
+}
+
+}  // namespace
+}  // namespace bsc
