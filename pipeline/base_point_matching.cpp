@@ -1,0 +1,93 @@
+#include "base_point_matching.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace bsc {
+namespace {
+
+struct Partial {
+  std::vector<int> target_of;  // per assigned source point: target index or -1
+  double descriptor = 0;
+  double distortion_sum = 0;
+  int distortion_terms = 0;
+  int unmatched = 0;
+  double score(const BasePointMatchOptions& o) const {
+    const double d = distortion_terms ? distortion_sum : 0.0;
+    return o.descriptor_weight * descriptor + o.distortion_weight * d + o.unmatched_cost * unmatched;
+  }
+};
+
+}  // namespace
+
+std::vector<BasePointMatch> match_base_points(const BasePointSet& source, const BasePointSet& target,
+                                             const BasePointMatchOptions& options) {
+  const int ms = static_cast<int>(source.vertices.size()), mt = static_cast<int>(target.vertices.size());
+  std::vector<BasePointMatch> out;
+  if (ms == 0 || mt == 0) return out;
+
+  Eigen::MatrixXd desc(ms, mt);
+  std::vector<double> all;
+  for (int i = 0; i < ms; ++i)
+    for (int j = 0; j < mt; ++j) {
+      desc(i, j) = (source.descriptors.row(i) - target.descriptors.row(j)).norm();
+      all.push_back(desc(i, j));
+    }
+  std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
+  const double median = std::max(all[all.size() / 2], 1e-12);
+  desc /= median;
+
+  // Beam search over source points, most distinctive first would be better, but the
+  // beam is wide enough that the plain order does not matter for ~10 points.
+  std::vector<Partial> beam(1);
+  for (int i = 0; i < ms; ++i) {
+    std::vector<Partial> next;
+    next.reserve(beam.size() * (mt + 1));
+    for (const Partial& p : beam) {
+      std::vector<char> used(mt, 0);
+      for (int t : p.target_of)
+        if (t >= 0) used[t] = 1;
+      // Leave i unmatched.
+      Partial skip = p;
+      skip.target_of.push_back(-1);
+      ++skip.unmatched;
+      next.push_back(std::move(skip));
+      for (int j = 0; j < mt; ++j) {
+        if (used[j]) continue;
+        Partial q = p;
+        q.target_of.push_back(j);
+        q.descriptor += desc(i, j);
+        for (int k = 0; k < i; ++k) {
+          const int tk = p.target_of[k];
+          if (tk < 0) continue;
+          q.distortion_sum += std::abs(source.geodesics(i, k) - target.geodesics(j, tk));
+          ++q.distortion_terms;
+        }
+        next.push_back(std::move(q));
+      }
+    }
+    std::sort(next.begin(), next.end(),
+              [&](const Partial& a, const Partial& b) { return a.score(options) < b.score(options); });
+    if (static_cast<int>(next.size()) > options.beam_width) next.resize(options.beam_width);
+    beam = std::move(next);
+  }
+
+  std::set<std::vector<int>> seen;
+  for (const Partial& p : beam) {
+    const int matched = ms - p.unmatched;
+    if (matched < std::min(options.min_matches, std::min(ms, mt))) continue;
+    if (!seen.insert(p.target_of).second) continue;
+    BasePointMatch m;
+    for (int i = 0; i < ms; ++i)
+      if (p.target_of[i] >= 0) m.pairs.emplace_back(i, p.target_of[i]);
+    m.score = p.score(options);
+    m.distortion = p.distortion_terms ? p.distortion_sum / p.distortion_terms : 0.0;
+    out.push_back(std::move(m));
+    if (static_cast<int>(out.size()) >= options.hypotheses) break;
+  }
+  return out;
+}
+
+}  // namespace bsc
