@@ -1,0 +1,63 @@
+// bsc rig: the main job. Source skeleton, correspondence to every frame, transferred
+// skeletons, rig; writes skeletons.json, report.json and rig.glb to --out.
+#include <iostream>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "rig_job.h"
+#include "sequence.h"
+
+namespace bsc::cli {
+namespace {
+
+void add_rig_command(CLI::App& app, CommandRun& run) {
+  auto* cmd = app.add_subcommand("rig", "Consistent skeletons and a rig for a pose sequence");
+  struct Options {
+    std::string source;
+    std::vector<std::string> frames;
+    std::string out;
+    std::string source_skeleton;
+    double fps = 30.0;
+    int threads = 0;
+    bool keep_order = false;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")->required();
+  cmd->add_option("--frames", o->frames, "Frames: a directory, a glob or a list of files (natural order)")
+      ->required()
+      ->expected(1, -1);
+  cmd->add_option("--out", o->out, "Output directory (created if needed)")->required();
+  cmd->add_option("--source-skeleton", o->source_skeleton,
+                  "Use this skeleton ({\"joints\": [{name, parent, position}]}) instead of extracting one");
+  cmd->add_option("--fps", o->fps, "Frames per second of the animation")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "Worker threads (0: every core)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--keep-order", o->keep_order, "Keep --frames in the given order instead of natural order");
+  cmd->add_flag("--quiet", o->quiet, "No progress line");
+  cmd->callback([&run, o] {
+    run = [o] {
+      JobOptions options;
+      options.threads = o->threads;
+      options.fps = o->fps;
+      options.source_skeleton_file = o->source_skeleton;
+      RigJobInput input;
+      input.source = o->source;
+      input.frames = expand_sequence(o->frames, o->keep_order);
+      input.out_dir = o->out;
+      ProgressLine progress(!o->quiet);
+      const auto summary = run_rig_job(input, options, interrupt_token(), progress.callback());
+      progress.finish();
+      for (const auto& skipped : summary.skipped) std::cerr << "bsc rig: skipped " << skipped << '\n';
+      std::cout << "rigged " << summary.frames_done << " of " << summary.frames_total << " frames in "
+                << summary.wall_seconds << " s\n";
+      for (const auto& path : summary.written) std::cout << "  wrote " << path << '\n';
+      return 0;
+    };
+  });
+}
+
+}  // namespace
+
+BSC_REGISTER_COMMAND(40, add_rig_command);
+
+}  // namespace bsc::cli
