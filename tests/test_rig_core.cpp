@@ -8,6 +8,7 @@
 
 #include "bone_transforms.h"
 #include "procrustes.h"
+#include "rig_refine.h"
 #include "rig.h"
 #include "skinning.h"
 #include "test_support.h"
@@ -170,6 +171,45 @@ TEST(BoneTransforms, RecoverBendAndTwistAndReproduceThePose) {
   const auto local = local_transforms(rig.skeleton, global);
   const RigidTransform g2 = global[1] * local[2];
   EXPECT_LT((g2.translation - global[2].translation).norm(), 1e-9);
+}
+
+TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
+  // Ground truth: the arm skinned with smooth weights, bent into several poses. The
+  // refinement starts from one-hot weights and per-region Procrustes transforms.
+  const Arm arm = make_arm();
+  const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
+  Rig truth;
+  truth.bind_mesh = arm.mesh;
+  truth.skeleton = arm.skeleton;
+  truth.weights = skin_weights_by_diffusion(arm.mesh.V, arm.mesh.F, region, 3, {.smoothing = 0.08});
+  std::vector<RigFitFrame> frames;
+  std::vector<Vertices> truth_positions;
+  for (int t = 0; t < 6; ++t) {
+    std::vector<RigidTransform> g(3);
+    for (int j = 0; j < 3; ++j) g[j].translation = arm.skeleton.joints[j].position;
+    const Eigen::Matrix3d bend = axis_angle(15.0 * t, {0, 0, 1}) * axis_angle(10.0 * t, {0, 1, 0});
+    g[1].rotation = Eigen::Quaterniond(bend);
+    g[2].rotation = g[1].rotation;
+    g[2].translation = bend * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0);
+    truth_positions.push_back(skin_vertices(truth, g));
+    RigFitFrame f;
+    f.targets = truth_positions.back();
+    f.joints.resize(3, 3);
+    for (int j = 0; j < 3; ++j) f.joints.row(j) = g[j].translation.transpose();
+    f.global = bone_transforms(arm.skeleton, arm.mesh.V, f.targets, region, f.joints);
+    frames.push_back(f);
+  }
+  Eigen::MatrixXd onehot = Eigen::MatrixXd::Zero(arm.mesh.num_vertices(), 3);
+  for (int i = 0; i < arm.mesh.num_vertices(); ++i) onehot(i, region[i]) = 1;
+  SkinWeights weights = top_influences(onehot);
+  RigRefineOptions options;
+  options.iterations = 4;
+  options.weight_prior = 0.05;
+  const auto history = refine_rig(arm.mesh.V, arm.skeleton, weights, frames, options);
+  ASSERT_EQ(history.size(), 5u);
+  EXPECT_LT(history.back(), 0.25 * history.front()) << history.front() << " -> " << history.back();
+  for (size_t k = 1; k < history.size(); ++k) EXPECT_LE(history[k], history[k - 1] * 1.001);
+  for (int i = 0; i < weights.num_vertices(); ++i) EXPECT_NEAR(weights.weights.row(i).sum(), 1.0, 1e-9);
 }
 
 }  // namespace

@@ -1,0 +1,216 @@
+#include "rig_refine.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "procrustes.h"
+
+namespace bsc {
+namespace {
+
+// Skinned position of every vertex for one frame.
+Vertices skin(const Vertices& V, const Skeleton& skeleton, const SkinWeights& w, const std::vector<RigidTransform>& g) {
+  std::vector<Eigen::Matrix3d> R(g.size());
+  for (size_t j = 0; j < g.size(); ++j) R[j] = g[j].rotation.toRotationMatrix();
+  Vertices out(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      const double wk = w.weights(i, k);
+      if (wk == 0) continue;
+      const int j = w.joints(i, k);
+      x += wk * (R[j] * (V.row(i).transpose() - skeleton.joints[j].position) + g[j].translation);
+    }
+    out.row(i) = x.transpose();
+  }
+  return out;
+}
+
+double rmse(const std::vector<Vertices>& a, const std::vector<RigFitFrame>& frames) {
+  double sum = 0;
+  long count = 0;
+  for (size_t t = 0; t < frames.size(); ++t) {
+    sum += (a[t] - frames[t].targets).squaredNorm();
+    count += a[t].rows();
+  }
+  return count ? std::sqrt(sum / count) : 0.0;
+}
+
+// Non-negative least squares min |A x - b|^2, x >= 0 (Lawson-Hanson active set); A is
+// small (rows x c with c <= ~8).
+Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+  const int c = static_cast<int>(A.cols());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(c);
+  std::vector<char> passive(c, 0);
+  const Eigen::MatrixXd AtA = A.transpose() * A;
+  const Eigen::VectorXd Atb = A.transpose() * b;
+  for (int outer = 0; outer < 3 * c; ++outer) {
+    const Eigen::VectorXd grad = Atb - AtA * x;
+    int best = -1;
+    double best_value = 1e-12;
+    for (int k = 0; k < c; ++k)
+      if (!passive[k] && grad[k] > best_value) best = k, best_value = grad[k];
+    if (best < 0) break;
+    passive[best] = 1;
+    for (int inner = 0; inner < 3 * c; ++inner) {
+      std::vector<int> P;
+      for (int k = 0; k < c; ++k)
+        if (passive[k]) P.push_back(k);
+      Eigen::MatrixXd sub(P.size(), P.size());
+      Eigen::VectorXd rhs(P.size());
+      for (size_t r = 0; r < P.size(); ++r) {
+        rhs[r] = Atb[P[r]];
+        for (size_t s = 0; s < P.size(); ++s) sub(r, s) = AtA(P[r], P[s]);
+      }
+      const Eigen::VectorXd z_sub = sub.ldlt().solve(rhs);
+      if (z_sub.minCoeff() > 0) {
+        x.setZero();
+        for (size_t r = 0; r < P.size(); ++r) x[P[r]] = z_sub[r];
+        break;
+      }
+      // Step towards z until a passive variable hits zero, then drop it.
+      double alpha = 1;
+      for (size_t r = 0; r < P.size(); ++r)
+        if (z_sub[r] <= 0) alpha = std::min(alpha, x[P[r]] / std::max(x[P[r]] - z_sub[r], 1e-300));
+      for (size_t r = 0; r < P.size(); ++r) x[P[r]] += alpha * (z_sub[r] - x[P[r]]);
+      for (int k = 0; k < c; ++k)
+        if (passive[k] && x[k] <= 1e-14) passive[k] = 0, x[k] = 0;
+    }
+  }
+  return x;
+}
+
+}  // namespace
+
+std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, SkinWeights& weights,
+                               std::vector<RigFitFrame>& frames, const RigRefineOptions& options,
+                               const CancelToken* cancel) {
+  const int n = static_cast<int>(V.rows()), J = skeleton.size(), T = static_cast<int>(frames.size());
+  std::vector<double> history;
+  std::vector<Vertices> skinned(T);
+  parallel_for(T, options.threads, [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
+  history.push_back(rmse(skinned, frames));
+  const SkinWeights initial = weights;
+  const auto order = skeleton.topological_order();
+
+  for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    if (cancel) cancel->throw_if_cancelled();
+    // Transforms: bone by bone, fit to what the other bones leave unexplained (SSDR).
+    parallel_for(T, options.threads, [&](int t) {
+      auto& g = frames[t].global;
+      Vertices current = skin(V, skeleton, weights, g);
+      for (int j : order) {
+        // Vertices influenced by j, their weight and residual target for bone j alone.
+        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+        double total = 0;
+        struct Term {
+          int i;
+          double w;
+          Eigen::Vector3d a, b;
+        };
+        std::vector<Term> terms;
+        const Eigen::Matrix3d Rj = g[j].rotation.toRotationMatrix();
+        for (int i = 0; i < n; ++i) {
+          for (int k = 0; k < kMaxInfluences; ++k) {
+            if (weights.joints(i, k) != j || weights.weights(i, k) <= 0) continue;
+            const double w = weights.weights(i, k);
+            const Eigen::Vector3d a = V.row(i).transpose() - skeleton.joints[j].position;
+            const Eigen::Vector3d own = w * (Rj * a + g[j].translation);
+            // Target for w * G_j(a): the frame target minus the other bones' share.
+            const Eigen::Vector3d rest = current.row(i).transpose() - own;
+            const Eigen::Vector3d b = (frames[t].targets.row(i).transpose() - rest) / w;
+            terms.push_back({i, w * w, a, b});
+            ca += w * w * a;
+            cb += w * w * b;
+            total += w * w;
+          }
+        }
+        if (terms.size() < 3 || total <= 0) continue;
+        // The joint's own position as one more weighted correspondence.
+        const double pivot = options.joint_pivot_weight * total;
+        const Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = frames[t].joints.row(j).transpose();
+        ca = (ca + pivot * pa) / (total + pivot);
+        cb = (cb + pivot * pb) / (total + pivot);
+        for (const auto& term : terms) H += term.w * (term.a - ca) * (term.b - cb).transpose();
+        H += pivot * (pa - ca) * (pb - cb).transpose();
+        const Eigen::Matrix3d R = rotation_from_covariance(H);
+        RigidTransform updated;
+        updated.rotation = Eigen::Quaterniond(R).normalized();
+        updated.translation = cb - R * ca;
+        // Keep `current` in step with the new transform of j.
+        for (const auto& term : terms) {
+          const double w = std::sqrt(term.w);
+          current.row(term.i) += (w * (R * term.a + updated.translation - (Rj * term.a + g[j].translation))).transpose();
+        }
+        g[j] = updated;
+      }
+    });
+    if (cancel) cancel->throw_if_cancelled();
+
+    if (options.refine_weights) {
+      // Weights: per vertex, non-negative least squares over its candidate bones, with a
+      // sum-to-one row and a pull towards the initial weights.
+      std::vector<std::vector<Eigen::Matrix3d>> R(T, std::vector<Eigen::Matrix3d>(J));
+      for (int t = 0; t < T; ++t)
+        for (int j = 0; j < J; ++j) R[t][j] = frames[t].global[j].rotation.toRotationMatrix();
+      const auto children = skeleton.children();
+      parallel_for(n, options.threads, [&](int i) {
+        std::vector<int> cand;
+        for (int k = 0; k < kMaxInfluences; ++k)
+          if (initial.weights(i, k) > 0) cand.push_back(initial.joints(i, k));
+        // Neighbours in the hierarchy of the main influence.
+        const int main = initial.joints(i, 0);
+        if (skeleton.joints[main].parent >= 0) cand.push_back(skeleton.joints[main].parent);
+        for (int c : children[main]) cand.push_back(c);
+        std::sort(cand.begin(), cand.end());
+        cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+        if (static_cast<int>(cand.size()) > options.candidates) cand.resize(options.candidates);
+        const int c = static_cast<int>(cand.size());
+        if (c <= 1) return;
+        const double prior = options.weight_prior;
+        const double sum_weight = 10.0 * std::sqrt(static_cast<double>(T));
+        Eigen::MatrixXd A(3 * T + c + 1, c);
+        Eigen::VectorXd b(3 * T + c + 1);
+        for (int t = 0; t < T; ++t)
+          for (int m = 0; m < c; ++m) {
+            const int j = cand[m];
+            A.block<3, 1>(3 * t, m) = R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
+                                      frames[t].global[j].translation;
+          }
+        for (int t = 0; t < T; ++t) b.segment<3>(3 * t) = frames[t].targets.row(i).transpose();
+        // Prior rows: scale so that `prior` is relative to one frame's typical magnitude.
+        const double scale = prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
+        A.block(3 * T, 0, c, c) = scale * Eigen::MatrixXd::Identity(c, c);
+        for (int m = 0; m < c; ++m) {
+          double w0 = 0;
+          for (int k = 0; k < kMaxInfluences; ++k)
+            if (initial.joints(i, k) == cand[m]) w0 += initial.weights(i, k);
+          b[3 * T + m] = scale * w0;
+        }
+        A.row(3 * T + c).setConstant(sum_weight * scale);
+        b[3 * T + c] = sum_weight * scale;
+        Eigen::VectorXd x = nnls(A, b);
+        // Keep the largest kMaxInfluences, normalise.
+        std::vector<int> idx(c);
+        for (int m = 0; m < c; ++m) idx[m] = m;
+        std::sort(idx.begin(), idx.end(), [&](int p, int q) { return x[p] > x[q]; });
+        double total = 0;
+        for (int k = 0; k < std::min(c, kMaxInfluences); ++k) total += x[idx[k]];
+        if (!(total > 0)) return;
+        weights.joints.row(i).setZero();
+        weights.weights.row(i).setZero();
+        for (int k = 0; k < std::min(c, kMaxInfluences); ++k) {
+          weights.joints(i, k) = cand[idx[k]];
+          weights.weights(i, k) = x[idx[k]] / total;
+        }
+      });
+    }
+    parallel_for(T, options.threads, [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
+    history.push_back(rmse(skinned, frames));
+  }
+  return history;
+}
+
+}  // namespace bsc
