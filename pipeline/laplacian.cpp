@@ -5,21 +5,19 @@
 #include <vector>
 
 namespace bsc {
-namespace {
 
-// Edge lengths per face: column k is the length of the edge opposite corner k.
-Eigen::Matrix<double, Eigen::Dynamic, 3> mollified_lengths(const Vertices& V, const Faces& F,
-                                                           double mollify) {
+EdgeLengths mollified_edge_lengths(const Vertices& V, const Faces& F,
+                                   const LaplacianOptions& options) {
   const Eigen::Index m = F.rows();
-  Eigen::Matrix<double, Eigen::Dynamic, 3> l(m, 3);
+  EdgeLengths l(m, 3);
   double sum = 0;
   for (Eigen::Index f = 0; f < m; ++f)
     for (int k = 0; k < 3; ++k) {
       l(f, k) = (V.row(F(f, (k + 1) % 3)) - V.row(F(f, (k + 2) % 3))).norm();
       sum += l(f, k);
     }
-  if (m == 0 || mollify <= 0) return l;
-  const double eps = mollify * sum / (3.0 * m);
+  if (m == 0 || options.mollify <= 0) return l;
+  const double eps = options.mollify * sum / (3.0 * m);
   // Smallest delta with l_i + l_j >= l_k + eps for every triangle, after adding delta to all.
   double delta = 0;
   for (Eigen::Index f = 0; f < m; ++f)
@@ -31,7 +29,7 @@ Eigen::Matrix<double, Eigen::Dynamic, 3> mollified_lengths(const Vertices& V, co
   return l;
 }
 
-double heron_area(double a, double b, double c) {
+double triangle_area(double a, double b, double c) {
   // Kahan's stable form: sort a >= b >= c.
   if (a < b) std::swap(a, b);
   if (a < c) std::swap(a, c);
@@ -40,26 +38,28 @@ double heron_area(double a, double b, double c) {
   return 0.25 * std::sqrt(std::max(p, 0.0));
 }
 
-}  // namespace
-
-Eigen::Matrix<double, Eigen::Dynamic, 3> corner_cotangents(const Vertices& V, const Faces& F,
+Eigen::Matrix<double, Eigen::Dynamic, 3> corner_cotangents(const EdgeLengths& l,
                                                            const LaplacianOptions& options) {
-  const auto l = mollified_lengths(V, F, options.mollify);
-  Eigen::Matrix<double, Eigen::Dynamic, 3> cot(F.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const double area = heron_area(l(f, 0), l(f, 1), l(f, 2));
+  Eigen::Matrix<double, Eigen::Dynamic, 3> cot(l.rows(), 3);
+  for (Eigen::Index f = 0; f < l.rows(); ++f) {
+    const double area = triangle_area(l(f, 0), l(f, 1), l(f, 2));
     for (int k = 0; k < 3; ++k) {
       const double li = l(f, k), lj = l(f, (k + 1) % 3), lk = l(f, (k + 2) % 3);
-      double c = area > 0 ? (lj * lj + lk * lk - li * li) / (4.0 * area) : 0.0;
+      const double c = area > 0 ? (lj * lj + lk * lk - li * li) / (4.0 * area) : 0.0;
       cot(f, k) = std::clamp(c, -options.max_cotangent, options.max_cotangent);
     }
   }
   return cot;
 }
 
-SparseMatrix cotangent_laplacian(const Vertices& V, const Faces& F, const LaplacianOptions& options) {
-  const auto cot = corner_cotangents(V, F, options);
-  const Eigen::Index n = V.rows();
+Eigen::Matrix<double, Eigen::Dynamic, 3> corner_cotangents(const Vertices& V, const Faces& F,
+                                                           const LaplacianOptions& options) {
+  return corner_cotangents(mollified_edge_lengths(V, F, options), options);
+}
+
+SparseMatrix cotangent_laplacian(int num_vertices, const Faces& F, const EdgeLengths& lengths,
+                                 const LaplacianOptions& options) {
+  const auto cot = corner_cotangents(lengths, options);
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(F.rows() * 12);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -73,18 +73,22 @@ SparseMatrix cotangent_laplacian(const Vertices& V, const Faces& F, const Laplac
       triplets.emplace_back(j, j, w);
     }
   }
-  SparseMatrix L(n, n);
+  SparseMatrix L(num_vertices, num_vertices);
   L.setFromTriplets(triplets.begin(), triplets.end());
   L.makeCompressed();
   return L;
 }
 
-Eigen::VectorXd lumped_mass(const Vertices& V, const Faces& F, MassKind kind,
-                            const LaplacianOptions& options) {
-  const auto l = mollified_lengths(V, F, options.mollify);
-  Eigen::VectorXd mass = Eigen::VectorXd::Zero(V.rows());
+SparseMatrix cotangent_laplacian(const Vertices& V, const Faces& F,
+                                 const LaplacianOptions& options) {
+  return cotangent_laplacian(static_cast<int>(V.rows()), F, mollified_edge_lengths(V, F, options),
+                             options);
+}
+
+Eigen::VectorXd lumped_mass(int num_vertices, const Faces& F, const EdgeLengths& l, MassKind kind) {
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(num_vertices);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const double area = heron_area(l(f, 0), l(f, 1), l(f, 2));
+    const double area = triangle_area(l(f, 0), l(f, 1), l(f, 2));
     if (kind == MassKind::Barycentric || area <= 0) {
       for (int k = 0; k < 3; ++k) mass[F(f, k)] += area / 3.0;
       continue;
@@ -102,13 +106,20 @@ Eigen::VectorXd lumped_mass(const Vertices& V, const Faces& F, MassKind kind,
     for (int k = 0; k < 3; ++k) {
       // Voronoi area at corner k: (|e_j|^2 cot_j + |e_k|^2 cot_k) / 8 over its two edges.
       const int j = (k + 1) % 3, m = (k + 2) % 3;
-      const double cot_j = (l(f, k) * l(f, k) + l(f, m) * l(f, m) - l(f, j) * l(f, j)) / (4.0 * area);
-      const double cot_m = (l(f, k) * l(f, k) + l(f, j) * l(f, j) - l(f, m) * l(f, m)) / (4.0 * area);
+      const double cot_j =
+          (l(f, k) * l(f, k) + l(f, m) * l(f, m) - l(f, j) * l(f, j)) / (4.0 * area);
+      const double cot_m =
+          (l(f, k) * l(f, k) + l(f, j) * l(f, j) - l(f, m) * l(f, m)) / (4.0 * area);
       // Edge opposite j touches corner k with length l(f, j); it is seen under angle j.
       mass[F(f, k)] += (l(f, j) * l(f, j) * cot_j + l(f, m) * l(f, m) * cot_m) / 8.0;
     }
   }
   return mass;
+}
+
+Eigen::VectorXd lumped_mass(const Vertices& V, const Faces& F, MassKind kind,
+                            const LaplacianOptions& options) {
+  return lumped_mass(static_cast<int>(V.rows()), F, mollified_edge_lengths(V, F, options), kind);
 }
 
 SparseMatrix diagonal_matrix(const Eigen::VectorXd& diagonal) {

@@ -4,6 +4,9 @@
 // Convention: L is the positive semi-definite "stiffness" matrix, L_ij = -w_ij for an edge
 // (w_ij = (cot a + cot b) / 2), L_ii = sum_j w_ij, so L 1 = 0 and the Laplace-Beltrami
 // eigenproblem reads L phi = lambda M phi with lambda >= 0.
+//
+// Everything is computed from edge lengths (intrinsically), so the same code serves the
+// mesh itself and an intrinsic retriangulation of it (intrinsic_delaunay.h).
 #include <Eigen/Sparse>
 
 #include "mesh.h"
@@ -11,6 +14,8 @@
 namespace bsc {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;  // column-major
+// Per-face edge lengths, column k the length of the edge opposite corner k.
+using EdgeLengths = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
 enum class MassKind {
   Barycentric,  // a third of each incident face's area
@@ -30,16 +35,32 @@ struct LaplacianOptions {
   double max_cotangent = 1e5;
 };
 
+// Per-face edge lengths after intrinsic mollification. Every operator built on them (L, M,
+// the heat method's gradients) sees one geometry.
+EdgeLengths mollified_edge_lengths(const Vertices& V, const Faces& F,
+                                   const LaplacianOptions& options = {});
+
+// Area of a triangle from its edge lengths (Kahan's stable Heron formula).
+double triangle_area(double a, double b, double c);
+
 // Per-face cotangents of the three corner angles (column k: angle at corner k), from
 // mollified edge lengths.
 Eigen::Matrix<double, Eigen::Dynamic, 3> corner_cotangents(const Vertices& V, const Faces& F,
                                                            const LaplacianOptions& options = {});
+Eigen::Matrix<double, Eigen::Dynamic, 3> corner_cotangents(const EdgeLengths& lengths,
+                                                           const LaplacianOptions& options = {});
 
-SparseMatrix cotangent_laplacian(const Vertices& V, const Faces& F, const LaplacianOptions& options = {});
+SparseMatrix cotangent_laplacian(const Vertices& V, const Faces& F,
+                                 const LaplacianOptions& options = {});
+// From per-face lengths (used as given: mollify them first if they may be degenerate).
+SparseMatrix cotangent_laplacian(int num_vertices, const Faces& F, const EdgeLengths& lengths,
+                                 const LaplacianOptions& options = {});
 
 // Lumped (diagonal) mass, one entry per vertex; the entries sum to the surface area.
 Eigen::VectorXd lumped_mass(const Vertices& V, const Faces& F, MassKind kind = MassKind::Voronoi,
                             const LaplacianOptions& options = {});
+Eigen::VectorXd lumped_mass(int num_vertices, const Faces& F, const EdgeLengths& lengths,
+                            MassKind kind = MassKind::Voronoi);
 
 // The diagonal vector as a sparse matrix.
 SparseMatrix diagonal_matrix(const Eigen::VectorXd& diagonal);

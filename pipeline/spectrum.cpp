@@ -1,0 +1,213 @@
+#include "spectrum.h"
+
+#include <Spectra/SymEigsShiftSolver.h>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace bsc {
+namespace {
+
+// y = (A - sigma I)^-1 x for A = M^-1/2 L M^-1/2 and sigma = -eps:
+// (A + eps I)^-1 = M^1/2 (L + eps M)^-1 M^1/2, one Cholesky solve per product.
+class ShiftInvertOp {
+ public:
+  using Scalar = double;
+  ShiftInvertOp(const SparseCholesky& factor, const Eigen::VectorXd& sqrt_mass)
+      : factor_(factor), sqrt_mass_(sqrt_mass), scaled_(sqrt_mass.size()) {}
+  Eigen::Index rows() const { return sqrt_mass_.size(); }
+  Eigen::Index cols() const { return sqrt_mass_.size(); }
+  void set_shift(double) {}  // the factorisation is built for the one shift in use
+  void perform_op(const double* x_in, double* y_out) const {
+    const Eigen::Index n = rows();
+    scaled_ = sqrt_mass_.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x_in, n));
+    factor_.solve(scaled_.data(), y_out, 1);
+    Eigen::Map<Eigen::VectorXd>(y_out, n).array() *= sqrt_mass_.array();
+  }
+
+ private:
+  const SparseCholesky& factor_;
+  const Eigen::VectorXd& sqrt_mass_;
+  mutable Eigen::VectorXd scaled_;
+};
+
+// The shift-invert operator on the complement of the orthonormal columns Q: y = P op(x),
+// P = I - Q Q'. Lanczos started in range(P) stays there, where this equals P op P.
+class DeflatedOp {
+ public:
+  using Scalar = double;
+  DeflatedOp(const ShiftInvertOp& op, const Eigen::MatrixXd& Q) : op_(op), Q_(Q), c_(Q.cols()) {}
+  Eigen::Index rows() const { return Q_.rows(); }
+  Eigen::Index cols() const { return Q_.rows(); }
+  void set_shift(double) {}
+  void perform_op(const double* x_in, double* y_out) const {
+    op_.perform_op(x_in, y_out);
+    Eigen::Map<Eigen::VectorXd> y(y_out, rows());
+    c_.noalias() = Q_.transpose() * y;
+    y.noalias() -= Q_ * c_;
+  }
+
+ private:
+  const ShiftInvertOp& op_;
+  const Eigen::MatrixXd& Q_;
+  mutable Eigen::VectorXd c_;
+};
+
+// Dominant pairs of the deflated operator, as Laplacian eigenvalues (ascending).
+struct DeflatedResult {
+  bool ok = false;
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+  int restarts = 0, solves = 0;
+};
+DeflatedResult deflated_pairs(const ShiftInvertOp& op, const Eigen::MatrixXd& Q, int pairs,
+                              double shift, double tolerance, int max_restarts) {
+  const Eigen::Index n = Q.rows();
+  DeflatedOp deflated(op, Q);
+  const int ncv = static_cast<int>(std::min<Eigen::Index>(n - Q.cols(), std::max(4 * pairs, 20)));
+  Spectra::SymEigsShiftSolver<DeflatedOp> eigs(deflated, pairs, ncv, -shift);
+  // Deterministic start vector in range(P).
+  Eigen::VectorXd start(n);
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    start[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+  }
+  start -= Q * (Q.transpose() * start);
+  eigs.init(start.data());
+  eigs.compute(Spectra::SortRule::LargestMagn, max_restarts, tolerance,
+               Spectra::SortRule::SmallestAlge);
+  DeflatedResult r;
+  r.restarts = static_cast<int>(eigs.num_iterations());
+  r.solves = static_cast<int>(eigs.num_operations());
+  if (eigs.info() != Spectra::CompInfo::Successful) return r;
+  r.ok = true;
+  r.values = eigs.eigenvalues();
+  r.vectors = eigs.eigenvectors();
+  return r;
+}
+
+Spectrum dense_spectrum(const SparseMatrix& L, const Eigen::VectorXd& mass, int k) {
+  const Eigen::VectorXd inv_sqrt = mass.cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd A = inv_sqrt.asDiagonal() * Eigen::MatrixXd(L) * inv_sqrt.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);  // ascending
+  if (eig.info() != Eigen::Success)
+    throw std::runtime_error("laplace_spectrum: dense eigensolver failed");
+  Spectrum s;
+  s.values = eig.eigenvalues().head(k);
+  s.vectors = inv_sqrt.asDiagonal() * eig.eigenvectors().leftCols(k);
+  return s;
+}
+
+}  // namespace
+
+Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions& options) {
+  const Eigen::Index n = ops.mass.size();
+  k = std::clamp(k, 0, static_cast<int>(n));
+  if (k == 0) return {Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)};
+  if ((ops.mass.array() <= 0).any())
+    throw std::invalid_argument("laplace_spectrum: non-positive mass");
+  if (n <= options.dense_below || 2 * k + 1 > n) return dense_spectrum(ops.L, ops.mass, k);
+  if (!ops.shifted.ok())
+    throw std::invalid_argument("laplace_spectrum: operators are not factorised");
+
+  const Eigen::VectorXd sqrt_mass = ops.mass.cwiseSqrt();
+  ShiftInvertOp op(ops.shifted, sqrt_mass);
+  const int ncv = options.ncv > k ? std::min<int>(options.ncv, n) : std::min<int>(n, 2 * k + 1);
+  Spectra::SymEigsShiftSolver<ShiftInvertOp> eigs(op, k, ncv, -ops.shift);
+  // A fixed start vector keeps results reproducible (Spectra's default is also seeded).
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance,
+               Spectra::SortRule::SmallestAlge);
+  if (eigs.info() != Spectra::CompInfo::Successful)
+    throw std::runtime_error("laplace_spectrum: Lanczos did not converge for " + std::to_string(k) +
+                             " eigenpairs (ncv " + std::to_string(ncv) + ")");
+  Eigen::VectorXd values = eigs.eigenvalues();
+  Eigen::MatrixXd vectors = eigs.eigenvectors();  // orthonormal in the symmetric form
+  int restarts = static_cast<int>(eigs.num_iterations());
+  int solves = static_cast<int>(eigs.num_operations());
+
+  // Single-vector Lanczos finds one vector per exactly repeated eigenvalue (in exact
+  // arithmetic) and may end with the next cluster's value in place of a missing copy; a
+  // symmetric shape (sphere, capsule, torus) has such multiplicities. Run it again on the
+  // complement of what was found: any eigenvalue it returns below the largest kept one was
+  // missed; add it and repeat.
+  // A loose run decides (Ritz values bound the dominant eigenvalue from below, so a loose
+  // estimate under the largest kept value proves a miss); only then a tight run supplies
+  // accurate pairs.
+  for (int round = 0; round < options.completeness_rounds; ++round) {
+    const int pairs =
+        std::min<int>(options.completeness_pairs, static_cast<int>(n - vectors.cols()) - 21);
+    if (pairs < 1) break;
+    const double largest = values.maxCoeff();
+    DeflatedResult probe =
+        deflated_pairs(op, vectors, pairs, ops.shift, 1e-4, options.max_restarts);
+    restarts += probe.restarts;
+    solves += probe.solves;
+    if (!probe.ok || probe.values.minCoeff() >= largest * (1 + 1e-3)) break;
+    DeflatedResult found =
+        deflated_pairs(op, vectors, pairs, ops.shift, options.tolerance, options.max_restarts);
+    restarts += found.restarts;
+    solves += found.solves;
+    if (!found.ok) break;
+    std::vector<int> missed;
+    for (Eigen::Index i = 0; i < found.values.size(); ++i)
+      if (found.values[i] < largest * (1 - 1e-9)) missed.push_back(static_cast<int>(i));
+    if (missed.empty()) break;
+    const Eigen::Index old = values.size();
+    values.conservativeResize(old + static_cast<Eigen::Index>(missed.size()));
+    vectors.conservativeResize(Eigen::NoChange, old + static_cast<Eigen::Index>(missed.size()));
+    for (size_t j = 0; j < missed.size(); ++j) {
+      values[old + static_cast<Eigen::Index>(j)] = found.values[missed[j]];
+      vectors.col(old + static_cast<Eigen::Index>(j)) = found.vectors.col(missed[j]);
+    }
+    // Keep the k smallest, ascending.
+    std::vector<int> order(values.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return values[a] < values[b]; });
+    Eigen::VectorXd kept_values(k);
+    Eigen::MatrixXd kept_vectors(n, k);
+    for (int i = 0; i < k; ++i) {
+      kept_values[i] = values[order[i]];
+      kept_vectors.col(i) = vectors.col(order[i]);
+    }
+    values = std::move(kept_values);
+    vectors = std::move(kept_vectors);
+  }
+
+  Spectrum s;
+  s.values = std::move(values);
+  s.vectors = std::move(vectors);
+  s.vectors.array().colwise() /= sqrt_mass.array();
+  s.restarts = restarts;
+  s.solves = solves;
+  for (Eigen::Index i = 1; i < s.values.size(); ++i)
+    if (s.values[i] < s.values[i - 1])
+      throw std::logic_error("laplace_spectrum: unsorted eigenvalues");
+  return s;
+}
+
+Spectrum laplace_spectrum(const SparseMatrix& L, const Eigen::VectorXd& mass, int k,
+                          const SpectrumOptions& options) {
+  const Eigen::Index n = mass.size();
+  const int kk = std::clamp(k, 0, static_cast<int>(n));
+  if (n <= options.dense_below || 2 * kk + 1 > n) {
+    if (L.rows() != n || L.cols() != n)
+      throw std::invalid_argument("laplace_spectrum: size mismatch");
+    return kk == 0 ? Spectrum{Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)}
+                   : dense_spectrum(L, mass, kk);
+  }
+  return laplace_spectrum(mesh_operators(L, mass, options.operators), k, options);
+}
+
+Spectrum laplace_spectrum(const Vertices& V, const Faces& F, int k,
+                          const SpectrumOptions& options) {
+  return laplace_spectrum(mesh_operators(V, F, options.operators), k, options);
+}
+
+}  // namespace bsc

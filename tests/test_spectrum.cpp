@@ -1,0 +1,79 @@
+// Laplace-Beltrami spectrum: shift-invert Lanczos on the shared factorisation.
+#include <gtest/gtest.h>
+
+#include "spectrum.h"
+#include "test_support.h"
+
+namespace bsc {
+namespace {
+
+// On the unit sphere the eigenvalues are l(l+1) with multiplicity 2l+1. An icosphere with
+// 5 subdivisions (10242 vertices, h ~ 0.03) approximates them to O(h^2 l^2): measured
+// errors are below 0.4 % for l <= 6, so 1 % leaves room without hiding a wrong operator
+// (a wrong mass or a factor 2 in L is off by far more), and the groups stay separated.
+TEST(Spectrum, UnitSphereHasEigenvaluesLTimesLPlusOneWithMultiplicity) {
+  const Mesh s = test::icosphere(5);
+  ASSERT_GE(s.V.rows(), 10000);
+  const int lmax = 6;
+  const int k = (lmax + 1) * (lmax + 1);  // 49 = sum over l <= 6 of 2l + 1
+  const Spectrum spec = laplace_spectrum(s.V, s.F, k);
+  ASSERT_EQ(spec.size(), k);
+  EXPECT_NEAR(spec.values[0], 0.0, 1e-8);
+  int i = 1;
+  for (int l = 1; l <= lmax; ++l) {
+    const double exact = l * (l + 1.0);
+    for (int m = 0; m < 2 * l + 1; ++m, ++i)
+      EXPECT_NEAR(spec.values[i], exact, 0.01 * exact) << "l = " << l << ", eigenvalue " << i;
+  }
+  EXPECT_EQ(i, k);
+}
+
+TEST(Spectrum, VectorsAreMassOrthonormalAndSatisfyTheEigenproblem) {
+  const Mesh s = test::icosphere(4);
+  const MeshOperators ops = mesh_operators(s.V, s.F);
+  const Spectrum spec = laplace_spectrum(ops, 30);
+  const Eigen::MatrixXd gram = spec.vectors.transpose() * ops.mass.asDiagonal() * spec.vectors;
+  EXPECT_LT((gram - Eigen::MatrixXd::Identity(30, 30)).cwiseAbs().maxCoeff(), 1e-8);
+  const Eigen::MatrixXd residual =
+      ops.L * spec.vectors - ops.mass.asDiagonal() * spec.vectors * spec.values.asDiagonal();
+  const Eigen::MatrixXd scale = ops.mass.asDiagonal() * spec.vectors;
+  for (int j = 1; j < 30; ++j)
+    EXPECT_LT(residual.col(j).norm(), 1e-6 * spec.values[j] * scale.col(j).norm()) << j;
+  for (int j = 1; j < 30; ++j) EXPECT_LE(spec.values[j - 1], spec.values[j]);
+  // The first eigenvector is the constant 1 / sqrt(area).
+  const double c = 1.0 / std::sqrt(ops.area);
+  EXPECT_LT((spec.vectors.col(0).cwiseAbs().array() - c).abs().maxCoeff(), 1e-6 * c);
+}
+
+TEST(Spectrum, LanczosAgreesWithTheDenseSolver) {
+  const Mesh t = test::torus(24, 16, 1.0, 0.3);  // 384 vertices, degenerate pairs
+  SpectrumOptions dense, lanczos;
+  dense.dense_below = 100000;
+  lanczos.dense_below = 0;
+  const Spectrum a = laplace_spectrum(t.V, t.F, 40, dense);
+  const Spectrum b = laplace_spectrum(t.V, t.F, 40, lanczos);
+  ASSERT_EQ(a.size(), 40);
+  ASSERT_EQ(b.size(), 40);
+  EXPECT_GT(b.solves, 0);
+  for (int i = 0; i < 40; ++i) EXPECT_NEAR(a.values[i], b.values[i], 1e-8 * (1 + a.values[i])) << i;
+}
+
+TEST(Spectrum, ScalesAsOneOverLengthSquared) {
+  const Mesh s = test::capsule(2.0, 0.4, 24, 24);
+  Vertices scaled = 3.0 * s.V;
+  const Spectrum a = laplace_spectrum(s.V, s.F, 20);
+  const Spectrum b = laplace_spectrum(scaled, s.F, 20);
+  for (int i = 1; i < 20; ++i) EXPECT_NEAR(b.values[i] * 9.0, a.values[i], 1e-7 * a.values[i]);
+}
+
+TEST(Spectrum, FromAGivenLaplacianAndClampedCount) {
+  const Mesh s = test::icosphere(2);  // 162 vertices: dense path, k clamped to n
+  const SparseMatrix L = cotangent_laplacian(s.V, s.F);
+  const Eigen::VectorXd mass = lumped_mass(s.V, s.F);
+  const Spectrum spec = laplace_spectrum(L, mass, 1000);
+  EXPECT_EQ(spec.size(), s.V.rows());
+  EXPECT_NEAR(spec.values[1], 2.0, 0.1);
+}
+
+}  // namespace
+}  // namespace bsc
