@@ -5,7 +5,7 @@ add_library(bsc_pipeline STATIC ${BSC_PIPELINE_SOURCES})
 target_include_directories(bsc_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsc_pipeline
   PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore bsc_cholmod)
+  PRIVATE OpenMeshCore bsc_cholmod TinyGLTF::TinyGLTF)
 target_compile_definitions(bsc_pipeline PUBLIC BSC_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(cli)

@@ -11,6 +11,10 @@ target_compile_definitions(bsc_test_support PUBLIC
   BSC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   BSC_CLI_PATH="$<TARGET_FILE:bsc>")
 
+# Real-client checks of exported glTF (tests/gltf, test_gltf_clients): also run them on every
+# .glb in this directory (or in the BSC_GLTF_CHECK_DIR environment variable of `ctest`).
+set(BSC_GLTF_CHECK_DIR "" CACHE PATH "Directory of .glb files for the glTF client checks (optional)")
+
 # One executable per test_*.cpp. Files named test_*threads*.cpp carry the label
 # "threads" (the ThreadSanitizer job runs those); test_*viewer*/engine* need the engine.
 file(GLOB BSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -29,5 +33,16 @@ foreach(source ${BSC_TEST_SOURCES})
   if(name MATCHES "threads")
     list(APPEND labels threads)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  set(properties LABELS "${labels}")
+  if(name STREQUAL "test_gltf_clients")
+    set(properties LABELS "${labels};gltf-clients")
+    if(BSC_GLTF_CHECK_DIR)
+      list(APPEND properties ENVIRONMENT "BSC_GLTF_CHECK_DIR=${BSC_GLTF_CHECK_DIR}")
+    endif()
+  endif()
+  gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# bsc-gltf-check FILE...: the client checks on any .glb / .gltf (scripts/check-gltf.sh).
+add_executable(bsc-gltf-check ${CMAKE_CURRENT_SOURCE_DIR}/tools/bsc_gltf_check.cpp)
+target_link_libraries(bsc-gltf-check PRIVATE bsc_test_support)

@@ -196,8 +196,7 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
-namespace {
-std::string quote(const std::string& s) {
+std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
     if (c == '\'') q += "'\\''";
@@ -205,13 +204,12 @@ std::string quote(const std::string& s) {
   }
   return q + "'";
 }
-}  // namespace
 
 CommandResult run_command(const std::string& command, int timeout_seconds) {
   TempDir dir;
   const auto out = dir / "stdout", err = dir / "stderr";
   const std::string full = "timeout " + std::to_string(timeout_seconds) + " " + command + " >" +
-                           quote(out.string()) + " 2>" + quote(err.string());
+                           shell_quote(out.string()) + " 2>" + shell_quote(err.string());
   const int status = std::system(full.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -221,8 +219,8 @@ CommandResult run_command(const std::string& command, int timeout_seconds) {
 }
 
 CommandResult run_bsc(const std::vector<std::string>& arguments, int timeout_seconds) {
-  std::string command = quote(BSC_CLI_PATH);
-  for (const auto& a : arguments) command += " " + quote(a);
+  std::string command = shell_quote(BSC_CLI_PATH);
+  for (const auto& a : arguments) command += " " + shell_quote(a);
   return run_command(command, timeout_seconds);
 }
 

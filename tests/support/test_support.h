@@ -53,6 +53,7 @@ struct CommandResult {
 // Runs the built `bsc` with arguments (each shell-quoted), capturing stdout and stderr.
 CommandResult run_bsc(const std::vector<std::string>& arguments, int timeout_seconds = 600);
 CommandResult run_command(const std::string& command, int timeout_seconds = 600);
+std::string shell_quote(const std::string& s);  // one word for sh, whatever s holds
 
 void write_text(const std::filesystem::path& path, const std::string& text);
 std::string read_text(const std::filesystem::path& path);
