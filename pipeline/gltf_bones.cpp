@@ -26,8 +26,9 @@ std::vector<std::vector<int>> dominant_regions(const Rig& rig) {
 Eigen::Vector3d leaf_end(const Rig& rig, int j, const std::vector<int>& region, double scale) {
   const Eigen::Vector3d p = rig.skeleton.joints[j].position;
   const int parent = rig.skeleton.joints[j].parent;
-  const Eigen::Vector3d incoming =
-      parent >= 0 ? Eigen::Vector3d(p - rig.skeleton.joints[parent].position) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d incoming = parent >= 0
+                                       ? Eigen::Vector3d(p - rig.skeleton.joints[parent].position)
+                                       : Eigen::Vector3d::Zero();
   const double tiny = 1e-9 * std::max(scale, 1e-12);
 
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();
@@ -61,7 +62,8 @@ Eigen::Vector3d leaf_end(const Rig& rig, int j, const std::vector<int>& region, 
     length = std::max(length, (rig.bind_mesh.V.row(i).transpose() - p).dot(direction));
   // Too short to be drawn (Blender drops bones under 4 mm): fall back to the incoming
   // bone's length, or a tenth of the model.
-  if (length < 1e-2 * scale) length = incoming.norm() > 1e-2 * scale ? incoming.norm() : 0.1 * scale;
+  if (length < 1e-2 * scale)
+    length = incoming.norm() > 1e-2 * scale ? incoming.norm() : 0.1 * scale;
   if (!(length > 0)) length = 1;
   return p + length * direction;
 }
@@ -92,7 +94,8 @@ BoneLayout bone_layout(const Rig& rig) {
   for (int j = 0; j < J; ++j) {
     if (!children[j].empty()) continue;
     end_of[j] = static_cast<int>(layout.ends.size());
-    layout.ends.push_back({j, unique_end_name(skeleton.joints[j].name, used), leaf_end(rig, j, region[j], scale)});
+    layout.ends.push_back(
+        {j, unique_end_name(skeleton.joints[j].name, used), leaf_end(rig, j, region[j], scale)});
   }
 
   layout.bind_rotation.assign(J, Eigen::Quaterniond::Identity());
@@ -112,12 +115,14 @@ BoneLayout bone_layout(const Rig& rig) {
       if (aim.norm() <= tiny * children[j].size()) aim = longest;
     }
     const int parent = skeleton.joints[j].parent;
-    const Eigen::Quaterniond base = parent >= 0 ? layout.bind_rotation[parent] : Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond base =
+        parent >= 0 ? layout.bind_rotation[parent] : Eigen::Quaterniond::Identity();
     if (aim.norm() <= tiny) {
       layout.bind_rotation[j] = base;
       continue;
     }
-    const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(base * Eigen::Vector3d::UnitY(), aim);
+    const Eigen::Quaterniond turn =
+        Eigen::Quaterniond::FromTwoVectors(base * Eigen::Vector3d::UnitY(), aim);
     layout.bind_rotation[j] = (turn * base).normalized();
   }
   return layout;

@@ -13,8 +13,10 @@
 //
 // Ends: Blender makes bones only of skin joints (and nodes between them), and gives a bone
 // without joint children its parent's length. So every leaf joint gets an extra skin joint
-// "<name>_end" (zero weight, not animated) at the tip of the leaf's region: along the
-// incoming bone, as far as the vertices the leaf mostly drives reach.
+// "<name>_end" (zero weight, not animated) at the tip of the leaf's region: from the joint
+// toward the centre of the vertices the leaf mostly drives (along the incoming bone when the
+// joint sits in that centre), as far as those vertices reach. The end bones themselves get
+// their leaf's length and direction in Blender.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
@@ -24,8 +26,8 @@
 namespace bsc {
 
 struct BoneEnd {
-  int joint = 0;                                   // the leaf joint it ends
-  std::string name;                                // "<leaf name>_end", unique in the rig
+  int joint = 0;                                       // the leaf joint it ends
+  std::string name;                                    // "<leaf name>_end", unique in the rig
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // bind position
 };
 

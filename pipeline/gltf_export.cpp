@@ -50,9 +50,11 @@ struct BufferBuilder {
   }
 
   // Float data with `components` values per element; min/max from the stored floats.
-  int add_floats(const std::vector<float>& values, int type, int components, int target, bool bounds) {
+  int add_floats(const std::vector<float>& values, int type, int components, int target,
+                 bool bounds) {
     const int view = add_view(values.data(), values.size() * sizeof(float), target);
-    const int a = add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, type, values.size() / components);
+    const int a =
+        add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, type, values.size() / components);
     if (bounds) set_bounds(a, values, components);
     return a;
   }
@@ -110,7 +112,8 @@ void add_mesh(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
   std::vector<float> positions(3 * static_cast<size_t>(n));
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) positions[3 * i + c] = static_cast<float>(mesh.V(i, c));
-  prim.attributes["POSITION"] = b.add_floats(positions, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
+  prim.attributes["POSITION"] =
+      b.add_floats(positions, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
 
   if (!mesh.is_point_set()) {
     const auto N = vertex_normals(mesh.V, mesh.F);
@@ -121,7 +124,8 @@ void add_mesh(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
       v = v.norm() > 0.5 ? v.normalized() : Eigen::Vector3d::UnitY();
       for (int c = 0; c < 3; ++c) normals[3 * i + c] = static_cast<float>(v[c]);
     }
-    prim.attributes["NORMAL"] = b.add_floats(normals, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
+    prim.attributes["NORMAL"] =
+        b.add_floats(normals, TINYGLTF_TYPE_VEC3, 3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
   }
 
   const auto skin = gltf_skin_attributes(rig.weights);
@@ -131,13 +135,18 @@ void add_mesh(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
     for (int i = 0; i < n; ++i)
       for (int k = 0; k < 4; ++k) joints[4 * i + k] = static_cast<std::uint8_t>(skin.joints(i, k));
     const int view = b.add_view(joints.data(), joints.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
-    prim.attributes["JOINTS_0"] = b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, n);
+    prim.attributes["JOINTS_0"] =
+        b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, n);
   } else {
-    const int view = b.add_view(skin.joints.data(), skin.joints.size() * sizeof(std::uint16_t), TINYGLTF_TARGET_ARRAY_BUFFER);
-    prim.attributes["JOINTS_0"] = b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n);
+    const int view = b.add_view(skin.joints.data(), skin.joints.size() * sizeof(std::uint16_t),
+                                TINYGLTF_TARGET_ARRAY_BUFFER);
+    prim.attributes["JOINTS_0"] =
+        b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, n);
   }
-  const int weights_view = b.add_view(skin.weights.data(), skin.weights.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER);
-  prim.attributes["WEIGHTS_0"] = b.add_accessor(weights_view, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
+  const int weights_view = b.add_view(skin.weights.data(), skin.weights.size() * sizeof(float),
+                                      TINYGLTF_TARGET_ARRAY_BUFFER);
+  prim.attributes["WEIGHTS_0"] =
+      b.add_accessor(weights_view, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, n);
 
   if (mesh.is_point_set()) {
     prim.mode = TINYGLTF_MODE_POINTS;
@@ -147,14 +156,18 @@ void add_mesh(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
     // 65535 is the primitive-restart value of 16-bit indices: not usable as an index.
     if (n <= 65535) {
       std::vector<std::uint16_t> indices(count);
-      for (size_t f = 0; f < count; ++f) indices[f] = static_cast<std::uint16_t>(mesh.F(f / 3, f % 3));
+      for (size_t f = 0; f < count; ++f)
+        indices[f] = static_cast<std::uint16_t>(mesh.F(f / 3, f % 3));
       const int view = b.add_view(indices.data(), count * 2, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-      prim.indices = b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, count);
+      prim.indices = b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                    TINYGLTF_TYPE_SCALAR, count);
     } else {
       std::vector<std::uint32_t> indices(count);
-      for (size_t f = 0; f < count; ++f) indices[f] = static_cast<std::uint32_t>(mesh.F(f / 3, f % 3));
+      for (size_t f = 0; f < count; ++f)
+        indices[f] = static_cast<std::uint32_t>(mesh.F(f / 3, f % 3));
       const int view = b.add_view(indices.data(), count * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-      prim.indices = b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, count);
+      prim.indices = b.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                                    TINYGLTF_TYPE_SCALAR, count);
     }
   }
 
@@ -175,8 +188,9 @@ void add_skeleton(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
     const Joint& joint = skeleton.joints[j];
     const RigidTransform bind{layout.bind_rotation[j], joint.position};
     const RigidTransform parent_bind = joint.parent >= 0
-        ? RigidTransform{layout.bind_rotation[joint.parent], skeleton.joints[joint.parent].position}
-        : RigidTransform{};
+                                           ? RigidTransform{layout.bind_rotation[joint.parent],
+                                                            skeleton.joints[joint.parent].position}
+                                           : RigidTransform{};
     const RigidTransform local = parent_bind.inverse() * bind;
     tinygltf::Node node;
     node.name = display_name(joint.name, j);
@@ -188,13 +202,15 @@ void add_skeleton(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
   }
   for (size_t e = 0; e < layout.ends.size(); ++e) {
     const BoneEnd& end = layout.ends[e];
-    const RigidTransform leaf_bind{layout.bind_rotation[end.joint], skeleton.joints[end.joint].position};
+    const RigidTransform leaf_bind{layout.bind_rotation[end.joint],
+                                   skeleton.joints[end.joint].position};
     const RigidTransform bind{layout.bind_rotation[end.joint], end.position};
     tinygltf::Node node;
     node.name = end.name;
     node.translation = vec((leaf_bind.inverse() * bind).translation);
     tinygltf::Value::Object extras;
-    extras["bsc_end_of"] = tinygltf::Value(display_name(skeleton.joints[end.joint].name, end.joint));
+    extras["bsc_end_of"] =
+        tinygltf::Value(display_name(skeleton.joints[end.joint].name, end.joint));
     node.extras = tinygltf::Value(extras);
     const int index = J + static_cast<int>(e);
     model.nodes.push_back(node);
@@ -203,7 +219,8 @@ void add_skeleton(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
     append_matrix(inverse_bind, bind.inverse());
   }
   for (int j = 0; j < J; ++j)
-    if (skeleton.joints[j].parent >= 0) model.nodes[skeleton.joints[j].parent].children.push_back(j);
+    if (skeleton.joints[j].parent >= 0)
+      model.nodes[skeleton.joints[j].parent].children.push_back(j);
   for (int j = 0; j < J; ++j)  // children in index order, ends last
     std::sort(model.nodes[j].children.begin(), model.nodes[j].children.end());
   skin.inverseBindMatrices = b.add_floats(inverse_bind, TINYGLTF_TYPE_MAT4, 16, 0, false);
@@ -222,18 +239,21 @@ void add_animation(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
   for (int k = 0; k < K; ++k) {
     times[k] = static_cast<float>(k / rig.fps);
     if (k > 0 && !(times[k] > times[k - 1]))
-      throw InputError("", "fps " + std::to_string(rig.fps) + " is too high: key times coincide in float");
+      throw InputError(
+          "", "fps " + std::to_string(rig.fps) + " is too high: key times coincide in float");
   }
   const int input = b.add_floats(times, TINYGLTF_TYPE_SCALAR, 1, 0, true);
 
-  std::vector<float> translations(3 * static_cast<size_t>(J) * K), rotations(4 * static_cast<size_t>(J) * K);
+  std::vector<float> translations(3 * static_cast<size_t>(J) * K),
+      rotations(4 * static_cast<size_t>(J) * K);
   std::vector<Quat> previous(J, Quat(0, 0, 0, 0));
   for (int k = 0; k < K; ++k) {
     const auto local = local_transforms(rig.skeleton, rig.frames[k].global);
     for (int j = 0; j < J; ++j) {
       const int p = rig.skeleton.joints[j].parent;
-      const RigidTransform node = rotation_only(p >= 0 ? layout.bind_rotation[p] : Quat::Identity()).inverse() *
-                                  local[j] * rotation_only(layout.bind_rotation[j]);
+      const RigidTransform node =
+          rotation_only(p >= 0 ? layout.bind_rotation[p] : Quat::Identity()).inverse() * local[j] *
+          rotation_only(layout.bind_rotation[j]);
       Quat q = node.rotation.normalized();
       if (k > 0 && q.coeffs().dot(previous[j].coeffs()) < 0) q.coeffs() = -q.coeffs();  // no flips
       previous[j] = q;
@@ -246,14 +266,17 @@ void add_animation(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
   }
 
   tinygltf::Model& model = b.model;
-  const int translation_view = b.add_view(translations.data(), translations.size() * sizeof(float), 0);
+  const int translation_view =
+      b.add_view(translations.data(), translations.size() * sizeof(float), 0);
   const int rotation_view = b.add_view(rotations.data(), rotations.size() * sizeof(float), 0);
   tinygltf::Animation animation;
   animation.name = "sequence";
   for (int j = 0; j < J; ++j) {
     const size_t offset = static_cast<size_t>(j) * K;
-    const int t = b.add_accessor(translation_view, offset * 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, K);
-    const int r = b.add_accessor(rotation_view, offset * 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, K);
+    const int t = b.add_accessor(translation_view, offset * 12, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                 TINYGLTF_TYPE_VEC3, K);
+    const int r = b.add_accessor(rotation_view, offset * 16, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                 TINYGLTF_TYPE_VEC4, K);
     for (const auto& [accessor, path] : {std::pair{t, "translation"}, std::pair{r, "rotation"}}) {
       tinygltf::AnimationSampler sampler;
       sampler.input = input;
@@ -327,7 +350,9 @@ void write_gltf_and_bin(tinygltf::Model model, const std::filesystem::path& out)
   std::vector<unsigned char> data;
   data.swap(model.buffers[0].data);
   write_file_atomically(
-      bin, [&](std::ostream& s) { s.write(reinterpret_cast<const char*>(data.data()), data.size()); }, true);
+      bin,
+      [&](std::ostream& s) { s.write(reinterpret_cast<const char*>(data.data()), data.size()); },
+      true);
 
   // tinygltf's stream writer embeds buffers as data URIs; it serialises the (now empty)
   // buffer and the reference to the .bin is filled in afterwards.
@@ -345,10 +370,12 @@ void write_gltf_and_bin(tinygltf::Model model, const std::filesystem::path& out)
 
 GltfFormat resolve_gltf_format(const std::filesystem::path& out, GltfFormat requested) {
   std::string ext = out.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (requested == GltfFormat::kAuto) return ext == ".gltf" ? GltfFormat::kGltf : GltfFormat::kGlb;
   if (requested == GltfFormat::kGlb && ext == ".gltf")
-    throw InputError(out.string(), "a .gltf name for binary glTF output: use a .glb name or the gltf format");
+    throw InputError(out.string(),
+                     "a .gltf name for binary glTF output: use a .glb name or the gltf format");
   if (requested == GltfFormat::kGltf && ext != ".gltf")
     throw InputError(out.string(), "glTF JSON output needs a .gltf file name");
   return requested;
@@ -370,11 +397,14 @@ GltfSkinAttributes gltf_skin_attributes(const SkinWeights& weights) {
       const int j = weights.joints(i, k);
       int at = 0;
       while (at < m && joint[at] != j) ++at;
-      if (at < m) w[at] += wk;
-      else w[m] = wk, joint[m++] = j;
+      if (at < m)
+        w[at] += wk;
+      else
+        w[m] = wk, joint[m++] = j;
     }
     for (int a = 1; a < m; ++a)
-      for (int b = a; b > 0 && (w[b] > w[b - 1] || (w[b] == w[b - 1] && joint[b] < joint[b - 1])); --b) {
+      for (int b = a; b > 0 && (w[b] > w[b - 1] || (w[b] == w[b - 1] && joint[b] < joint[b - 1]));
+           --b) {
         std::swap(w[b], w[b - 1]);
         std::swap(joint[b], joint[b - 1]);
       }
@@ -403,18 +433,23 @@ GltfSkinAttributes gltf_skin_attributes(const SkinWeights& weights) {
   return out;
 }
 
-void export_rig_gltf(const Rig& rig, const std::filesystem::path& out, const GltfExportOptions& options) {
+void export_rig_gltf(const Rig& rig, const std::filesystem::path& out,
+                     const GltfExportOptions& options) {
   const GltfFormat format = resolve_gltf_format(out, options.format);
-  if (auto problem = validate_rig(rig); !problem.empty()) throw InputError(out.string(), "cannot export the rig: " + problem);
-  if (rig.bind_mesh.num_vertices() == 0) throw InputError(out.string(), "cannot export a rig without vertices");
+  if (auto problem = validate_rig(rig); !problem.empty())
+    throw InputError(out.string(), "cannot export the rig: " + problem);
+  if (rig.bind_mesh.num_vertices() == 0)
+    throw InputError(out.string(), "cannot export a rig without vertices");
   tinygltf::Model model;
   try {
     model = build_model(rig);
   } catch (const InputError& e) {
     throw InputError(out.string(), e.problem());
   }
-  if (format == GltfFormat::kGlb) write_glb(model, out);
-  else write_gltf_and_bin(std::move(model), out);
+  if (format == GltfFormat::kGlb)
+    write_glb(model, out);
+  else
+    write_gltf_and_bin(std::move(model), out);
 }
 
 }  // namespace bsc

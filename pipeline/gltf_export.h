@@ -31,7 +31,8 @@ struct GltfExportOptions {
 // contradicts the extension (a .glb path with kGltf and vice versa), or when the file
 // cannot be written; an existing file at `out` is then left as it was. For kGltf the .bin
 // is written (atomically) before the .gltf that refers to it.
-void export_rig_gltf(const Rig& rig, const std::filesystem::path& out, const GltfExportOptions& options = {});
+void export_rig_gltf(const Rig& rig, const std::filesystem::path& out,
+                     const GltfExportOptions& options = {});
 
 // The format export_rig_gltf writes for `out` and `requested`.
 GltfFormat resolve_gltf_format(const std::filesystem::path& out, GltfFormat requested);

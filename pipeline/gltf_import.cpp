@@ -24,17 +24,22 @@ class Reader {
   // Accessor elements as doubles, `components` per element (normalised integers scaled to
   // [0, 1] as the specification says).
   std::vector<double> read(int index, int components) const {
-    if (index < 0 || index >= static_cast<int>(model_.accessors.size())) fail("accessor " + std::to_string(index) + " is missing");
+    if (index < 0 || index >= static_cast<int>(model_.accessors.size()))
+      fail("accessor " + std::to_string(index) + " is missing");
     const tinygltf::Accessor& a = model_.accessors[index];
     if (tinygltf::GetNumComponentsInType(a.type) != components)
-      fail("accessor " + std::to_string(index) + " has " + std::to_string(tinygltf::GetNumComponentsInType(a.type)) +
-           " components, expected " + std::to_string(components));
-    if (a.sparse.isSparse) fail("sparse accessors are not supported (accessor " + std::to_string(index) + ")");
+      fail("accessor " + std::to_string(index) + " has " +
+           std::to_string(tinygltf::GetNumComponentsInType(a.type)) + " components, expected " +
+           std::to_string(components));
+    if (a.sparse.isSparse)
+      fail("sparse accessors are not supported (accessor " + std::to_string(index) + ")");
     std::vector<double> out(a.count * components, 0.0);
     if (a.bufferView < 0) return out;  // all zeros, as the specification says
-    if (a.bufferView >= static_cast<int>(model_.bufferViews.size())) fail("accessor " + std::to_string(index) + " has no buffer view");
+    if (a.bufferView >= static_cast<int>(model_.bufferViews.size()))
+      fail("accessor " + std::to_string(index) + " has no buffer view");
     const tinygltf::BufferView& view = model_.bufferViews[a.bufferView];
-    if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size())) fail("buffer view without a buffer");
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size()))
+      fail("buffer view without a buffer");
     const auto& data = model_.buffers[view.buffer].data;
     const int size = tinygltf::GetComponentSizeInBytes(a.componentType);
     if (size <= 0) fail("accessor " + std::to_string(index) + " has an unknown component type");
@@ -46,7 +51,8 @@ class Reader {
       fail("accessor " + std::to_string(index) + " reaches past the end of its buffer");
     for (size_t i = 0; i < a.count; ++i) {
       const unsigned char* p = data.data() + begin + i * stride;
-      for (int c = 0; c < components; ++c) out[i * components + c] = component(p + c * size, a.componentType, a.normalized);
+      for (int c = 0; c < components; ++c)
+        out[i * components + c] = component(p + c * size, a.componentType, a.normalized);
     }
     return out;
   }
@@ -60,15 +66,24 @@ class Reader {
       return v;
     };
     switch (type) {
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: return load(float{});
-      case TINYGLTF_COMPONENT_TYPE_DOUBLE: return load(double{});
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return load(std::uint8_t{}) / (normalized ? 255.0 : 1.0);
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return load(std::uint16_t{}) / (normalized ? 65535.0 : 1.0);
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load(std::uint32_t{});
-      case TINYGLTF_COMPONENT_TYPE_BYTE: return normalized ? std::max(load(std::int8_t{}) / 127.0, -1.0) : load(std::int8_t{});
-      case TINYGLTF_COMPONENT_TYPE_SHORT: return normalized ? std::max(load(std::int16_t{}) / 32767.0, -1.0) : load(std::int16_t{});
-      case TINYGLTF_COMPONENT_TYPE_INT: return load(std::int32_t{});
-      default: return 0;
+      case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        return load(float{});
+      case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+        return load(double{});
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return load(std::uint8_t{}) / (normalized ? 255.0 : 1.0);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return load(std::uint16_t{}) / (normalized ? 65535.0 : 1.0);
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        return load(std::uint32_t{});
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+        return normalized ? std::max(load(std::int8_t{}) / 127.0, -1.0) : load(std::int8_t{});
+      case TINYGLTF_COMPONENT_TYPE_SHORT:
+        return normalized ? std::max(load(std::int16_t{}) / 32767.0, -1.0) : load(std::int16_t{});
+      case TINYGLTF_COMPONENT_TYPE_INT:
+        return load(std::int32_t{});
+      default:
+        return 0;
     }
   }
 
@@ -95,9 +110,11 @@ Pose rest_pose(const tinygltf::Node& node) {
     pose.translation = m.topRightCorner<3, 1>();
     return pose;
   }
-  if (node.translation.size() == 3) pose.translation = {node.translation[0], node.translation[1], node.translation[2]};
+  if (node.translation.size() == 3)
+    pose.translation = {node.translation[0], node.translation[1], node.translation[2]};
   if (node.rotation.size() == 4)
-    pose.rotation = Quat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]).normalized();
+    pose.rotation =
+        Quat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]).normalized();
   return pose;
 }
 
@@ -122,7 +139,8 @@ struct Track {
     const size_t hi = std::upper_bound(times.begin(), times.end(), t) - times.begin();
     size_t a = hi == 0 ? 0 : hi - 1, b = std::min(hi, times.size() - 1);
     double s = 0;
-    if (b != a && interpolation != "STEP" && times[b] > times[a]) s = (t - times[a]) / (times[b] - times[a]);
+    if (b != a && interpolation != "STEP" && times[b] > times[a])
+      s = (t - times[a]) / (times[b] - times[a]);
     if (interpolation == "STEP") b = a;
     const Eigen::Vector4d va = value(a), vb = value(b);
     if (rotation) {
@@ -142,10 +160,12 @@ std::string extras_string(const tinygltf::Value& extras, const std::string& key)
 tinygltf::Model load_model(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw InputError(file.string(), "no such file");
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file.string(), "is a directory, not a glTF file");
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(file.string(), "is a directory, not a glTF file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), "cannot open the file for reading");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                         std::istreambuf_iterator<char>());
   if (bytes.size() > 0xffffffffu) throw InputError(file.string(), "too large for glTF");
   const std::string base_dir = std::filesystem::absolute(file, ec).parent_path().string();
 
@@ -154,14 +174,17 @@ tinygltf::Model load_model(const std::filesystem::path& file) {
   std::string err, warn;
   bool ok = false;
   if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
-    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()), base_dir);
+    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                     static_cast<unsigned>(bytes.size()), base_dir);
   } else {
-    ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
-                                    static_cast<unsigned>(bytes.size()), base_dir);
+    ok =
+        loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                   static_cast<unsigned>(bytes.size()), base_dir);
   }
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw InputError(file.string(), "not a readable glTF file: " + (err.empty() ? std::string("unknown error") : err));
+    throw InputError(file.string(), "not a readable glTF file: " +
+                                        (err.empty() ? std::string("unknown error") : err));
   }
   return model;
 }
@@ -180,7 +203,8 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
     if (model.nodes[i].mesh >= 0 && model.nodes[i].skin >= 0) mesh_node = i;
   if (mesh_node < 0) reader.fail("no skinned mesh (a node with a mesh and a skin)");
   const tinygltf::Node& skinned = model.nodes[mesh_node];
-  if (skinned.mesh >= static_cast<int>(model.meshes.size()) || skinned.skin >= static_cast<int>(model.skins.size()))
+  if (skinned.mesh >= static_cast<int>(model.meshes.size()) ||
+      skinned.skin >= static_cast<int>(model.skins.size()))
     reader.fail("the skinned node refers to a missing mesh or skin");
   const tinygltf::Skin& skin = model.skins[skinned.skin];
   const int skin_size = static_cast<int>(skin.joints.size());
@@ -189,7 +213,8 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
   std::vector<int> parent_node(num_nodes, -1);
   for (int i = 0; i < num_nodes; ++i)
     for (int c : model.nodes[i].children) {
-      if (c < 0 || c >= num_nodes || parent_node[c] != -1) reader.fail("the node hierarchy is not a forest");
+      if (c < 0 || c >= num_nodes || parent_node[c] != -1)
+        reader.fail("the node hierarchy is not a forest");
       parent_node[c] = i;
     }
   std::vector<int> joint_of_node(num_nodes, -1);  // node -> skeleton joint
@@ -218,7 +243,8 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
   std::vector<double> ibm;
   if (skin.inverseBindMatrices >= 0) {
     ibm = reader.read(skin.inverseBindMatrices, 16);
-    if (static_cast<int>(ibm.size()) != 16 * skin_size) reader.fail("the inverse bind matrices do not match the skin's joints");
+    if (static_cast<int>(ibm.size()) != 16 * skin_size)
+      reader.fail("the inverse bind matrices do not match the skin's joints");
   }
   Rig rig;
   std::vector<Quat> bind_rotation(J, Quat::Identity());
@@ -231,7 +257,8 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
       for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r) m(r, c) = ibm[16 * skeleton_skin_index[j] + 4 * c + r];
       const Eigen::Matrix4d bind = m.inverse();
-      if (!bind.allFinite()) reader.fail("the inverse bind matrix of joint '" + joint.name + "' is singular");
+      if (!bind.allFinite())
+        reader.fail("the inverse bind matrix of joint '" + joint.name + "' is singular");
       Eigen::Matrix3d R = bind.topLeftCorner<3, 3>();
       for (int c = 0; c < 3; ++c) R.col(c).normalize();
       bind_rotation[j] = Quat(R).normalized();
@@ -242,7 +269,9 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
 
   // The bind mesh.
   const tinygltf::Mesh& mesh = model.meshes[skinned.mesh];
-  if (mesh.primitives.size() != 1) reader.fail("the skinned mesh has " + std::to_string(mesh.primitives.size()) + " primitives, expected one");
+  if (mesh.primitives.size() != 1)
+    reader.fail("the skinned mesh has " + std::to_string(mesh.primitives.size()) +
+                " primitives, expected one");
   const tinygltf::Primitive& prim = mesh.primitives[0];
   auto attribute = [&](const std::string& name) {
     const auto it = prim.attributes.find(name);
@@ -251,7 +280,8 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
   };
   const auto positions = reader.read(attribute("POSITION"), 3);
   const int n = static_cast<int>(positions.size() / 3);
-  rig.bind_mesh.V = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(positions.data(), n, 3);
+  rig.bind_mesh.V = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+      positions.data(), n, 3);
   if (prim.mode == TINYGLTF_MODE_TRIANGLES || prim.mode == -1) {
     std::vector<double> indices;
     if (prim.indices >= 0) {
@@ -283,7 +313,8 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
       if (!(w >= 0)) reader.fail("vertex " + std::to_string(i) + " has a negative weight");
       if (w == 0) continue;
       const int s = static_cast<int>(joints[4 * i + k]);
-      if (s < 0 || s >= skin_size || joint_of_skin[s] < 0) reader.fail("vertex " + std::to_string(i) + " refers to a joint out of range");
+      if (s < 0 || s >= skin_size || joint_of_skin[s] < 0)
+        reader.fail("vertex " + std::to_string(i) + " refers to a joint out of range");
       rig.weights.joints(i, k) = joint_of_skin[s];
       rig.weights.weights(i, k) = w;
       sum += w;
@@ -299,8 +330,10 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
     const tinygltf::Animation& animation = model.animations[0];
     for (const auto& channel : animation.channels) {
       if (channel.target_path != "translation" && channel.target_path != "rotation") continue;
-      if (channel.sampler < 0 || channel.sampler >= static_cast<int>(animation.samplers.size())) reader.fail("an animation channel has no sampler");
-      if (channel.target_node < 0 || channel.target_node >= num_nodes) reader.fail("an animation channel targets a missing node");
+      if (channel.sampler < 0 || channel.sampler >= static_cast<int>(animation.samplers.size()))
+        reader.fail("an animation channel has no sampler");
+      if (channel.target_node < 0 || channel.target_node >= num_nodes)
+        reader.fail("an animation channel targets a missing node");
       const auto& sampler = animation.samplers[channel.sampler];
       Track track;
       track.node = channel.target_node;
@@ -311,7 +344,8 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
       const size_t per_key = track.interpolation == "CUBICSPLINE" ? 3 : 1;
       if (track.values.size() != track.times.size() * per_key * (track.rotation ? 4 : 3))
         reader.fail("an animation sampler's output does not match its input");
-      if (!std::is_sorted(track.times.begin(), track.times.end())) reader.fail("animation key times are not increasing");
+      if (!std::is_sorted(track.times.begin(), track.times.end()))
+        reader.fail("animation key times are not increasing");
       if (track.times.size() > times.size()) times = track.times;
       tracks.push_back(std::move(track));
     }
@@ -344,18 +378,21 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
     RigFrame frame;
     frame.file = frame_files[k];
     for (int j = 0; j < J; ++j)  // G_j = N_j B_j^-1 (rig.h: the bind global is a translation)
-      frame.global.push_back(global_of(global_of, skeleton_nodes[j]) * RigidTransform{bind_rotation[j].conjugate(), Eigen::Vector3d::Zero()});
+      frame.global.push_back(global_of(global_of, skeleton_nodes[j]) *
+                             RigidTransform{bind_rotation[j].conjugate(), Eigen::Vector3d::Zero()});
     rig.frames.push_back(std::move(frame));
   }
 
   rig.source_file = extras_string(extras, "source");
   rig.fps = 30;
-  if (extras.IsObject() && extras.Has("fps") && extras.Get("fps").IsNumber() && extras.Get("fps").GetNumberAsDouble() > 0)
+  if (extras.IsObject() && extras.Has("fps") && extras.Get("fps").IsNumber() &&
+      extras.Get("fps").GetNumberAsDouble() > 0)
     rig.fps = extras.Get("fps").GetNumberAsDouble();
   else if (times.size() >= 2 && times[1] > times[0])
     rig.fps = 1.0 / (times[1] - times[0]);
 
-  if (auto problem = validate_rig(rig); !problem.empty()) reader.fail("not a usable rig: " + problem);
+  if (auto problem = validate_rig(rig); !problem.empty())
+    reader.fail("not a usable rig: " + problem);
   return rig;
 }
 

@@ -37,5 +37,21 @@ if ((${#missing[@]})); then
     install -y --no-install-recommends "${missing[@]}"
 fi
 
-# npm is not a Debian package on machines whose nodejs comes from NodeSource; the
-# validator is installed by scripts/install-node-tools.sh into the build tree.
+if [[ "${1:-}" == "--build-only" ]]; then
+  exit 0
+fi
+
+# npm: NodeSource's nodejs (as on the CI machines) includes it and conflicts with Debian's
+# npm package; Debian's own nodejs does not include it. So install Debian's npm only when
+# no npm works.
+if ! npm --version >/dev/null 2>&1; then
+  sudo_cmd=()
+  if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+  echo "installing: npm"
+  "${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=300 update
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=300 \
+    install -y --no-install-recommends npm
+fi
+
+# The glTF validator for the client checks (tests/gltf/node_modules, pinned by its lock).
+"$(dirname "$0")/install-node-tools.sh"

@@ -29,18 +29,27 @@ foreach(source ${BSC_TEST_SOURCES})
     target_link_libraries(${name} PRIVATE bsc_engine)
   endif()
   add_dependencies(${name} bsc)
+  set(properties LABELS unit)
+  if(name STREQUAL "test_gltf_clients" AND BSC_GLTF_CHECK_DIR)
+    list(APPEND properties ENVIRONMENT "BSC_GLTF_CHECK_DIR=${BSC_GLTF_CHECK_DIR}")
+  endif()
+  gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 60)
+  # More than one label cannot pass through gtest_discover_tests' PROPERTIES (the list is
+  # split into separate arguments: only "unit" would stick), so extra labels are set by a
+  # script ctest runs after the discovered tests are defined (${name}_TESTS lists them).
   set(labels unit)
   if(name MATCHES "threads")
     list(APPEND labels threads)
   endif()
-  set(properties LABELS "${labels}")
   if(name STREQUAL "test_gltf_clients")
-    set(properties LABELS "${labels};gltf-clients")
-    if(BSC_GLTF_CHECK_DIR)
-      list(APPEND properties ENVIRONMENT "BSC_GLTF_CHECK_DIR=${BSC_GLTF_CHECK_DIR}")
-    endif()
+    list(APPEND labels gltf-clients)
   endif()
-  gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 60)
+  if(NOT labels STREQUAL "unit")
+    set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${label_script}"
+      "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_script}")
+  endif()
 endforeach()
 
 # bsc-gltf-check FILE...: the client checks on any .glb / .gltf (scripts/check-gltf.sh).

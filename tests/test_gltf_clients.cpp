@@ -22,9 +22,9 @@ namespace {
 
 constexpr double kMaxBlenderDeviation = 1e-4;  // of the bounding-box diagonal
 
-#define BSC_REQUIRE_VALIDATOR()                                          \
+#define BSC_REQUIRE_VALIDATOR() \
   if (const auto why = test::gltf_validator_unavailable()) GTEST_SKIP() << *why
-#define BSC_REQUIRE_BLENDER()                                            \
+#define BSC_REQUIRE_BLENDER() \
   if (const auto why = test::blender_unavailable()) GTEST_SKIP() << *why
 
 struct Case {
@@ -36,15 +36,21 @@ std::vector<Case> synthetic_rigs() {
   std::vector<Case> cases;
   cases.push_back({"single_bone", test::single_bone_rig(30)});
   cases.push_back({"capsule_chain", test::capsule_chain_rig(6, 48, 30)});
-  cases.push_back({"posed_capsule_tree_chain", test::capsule_tree_rig(test::chain_skeleton(7), 40, 24)});
-  cases.push_back({"tree_127_joints", test::capsule_tree_rig(test::binary_tree_skeleton(7), 20, 30, 3, 6)});
-  cases.push_back({"tree_255_joints", test::capsule_tree_rig(test::binary_tree_skeleton(8), 10, 30, 2, 5)});
+  cases.push_back(
+      {"posed_capsule_tree_chain", test::capsule_tree_rig(test::chain_skeleton(7), 40, 24)});
+  cases.push_back(
+      {"tree_127_joints", test::capsule_tree_rig(test::binary_tree_skeleton(7), 20, 30, 3, 6)});
+  cases.push_back(
+      {"tree_255_joints", test::capsule_tree_rig(test::binary_tree_skeleton(8), 10, 30, 2, 5)});
   return cases;
 }
 
 void expect_valid(const std::filesystem::path& file, bool allow_warnings = false) {
   const auto report = test::run_gltf_validator(file);
-  std::cout << "[validator] " << file.filename().string() << " (" << std::filesystem::file_size(file)
+  auto bytes = std::filesystem::file_size(file);
+  if (file.extension() == ".gltf")
+    bytes += std::filesystem::file_size(std::filesystem::path(file).replace_extension(".bin"));
+  std::cout << "[validator] " << file.filename().string() << " (" << bytes
             << " bytes): " << report.summary << '\n';
   EXPECT_EQ(report.errors, 0) << report.issues;
   if (!allow_warnings) {
@@ -61,8 +67,10 @@ void expect_blender_matches(const std::filesystem::path& file, const Rig& rig) {
 
   EXPECT_EQ(report.armatures, 1);
   EXPECT_EQ(report.meshes, 1);
-  EXPECT_EQ(static_cast<int>(report.bones.size()), rig.skeleton.size() + static_cast<int>(bone_layout(rig).ends.size()));
-  EXPECT_EQ(report.vertices, rig.bind_mesh.num_vertices()) << "Blender merged, split or dropped vertices";
+  EXPECT_EQ(static_cast<int>(report.bones.size()),
+            rig.skeleton.size() + static_cast<int>(bone_layout(rig).ends.size()));
+  EXPECT_EQ(report.vertices, rig.bind_mesh.num_vertices())
+      << "Blender merged, split or dropped vertices";
   if (!rig.frames.empty()) {
     ASSERT_TRUE(report.has_action);
     // The importer keys glTF time t at frame t * scene fps: frames 0 .. (K-1)/fps * scene fps.
@@ -74,7 +82,8 @@ void expect_blender_matches(const std::filesystem::path& file, const Rig& rig) {
   const auto deviation = test::blender_deviation(rig, frames, report);
   double worst = 0;
   std::cout << "[blender] " << file.filename().string() << ": " << report.bones.size() << " bones, "
-            << report.vertices << " vertices, scene " << report.scene_fps << " fps, " << report.seconds << " s;"
+            << report.vertices << " vertices, scene " << report.scene_fps << " fps, "
+            << report.seconds << " s;"
             << " max deviation / bbox diagonal at frames";
   for (size_t f = 0; f < frames.size(); ++f) {
     std::cout << ' ' << frames[f] << ": " << deviation[f];
@@ -82,10 +91,13 @@ void expect_blender_matches(const std::filesystem::path& file, const Rig& rig) {
   }
   std::cout << " (action frames " << report.frame_start << ".." << report.frame_end << ")\n";
   EXPECT_LE(worst, kMaxBlenderDeviation);
-  if (rig.frames.size() >= 2) {  // the comparison sees the motion: the neighbouring frame is far off
+  if (rig.frames.size() >=
+      2) {  // the comparison sees the motion: the neighbouring frame is far off
     std::vector<int> neighbours;
-    for (int k : frames) neighbours.push_back(k + 1 < static_cast<int>(rig.frames.size()) ? k + 1 : k - 1);
-    for (double d : test::blender_deviation(rig, neighbours, report)) EXPECT_GT(d, 10 * kMaxBlenderDeviation);
+    for (int k : frames)
+      neighbours.push_back(k + 1 < static_cast<int>(rig.frames.size()) ? k + 1 : k - 1);
+    for (double d : test::blender_deviation(rig, neighbours, report))
+      EXPECT_GT(d, 10 * kMaxBlenderDeviation);
   }
 }
 
@@ -100,6 +112,17 @@ TEST(GltfValidator, SyntheticRigsHaveNoErrorsOrWarnings) {
   const Rig chain = test::capsule_chain_rig(6, 48, 30);
   export_rig_gltf(chain, dir / "chain as gltf.gltf");  // JSON + external .bin (a URI with a space)
   expect_valid(dir / "chain as gltf.gltf");
+  Rig large = test::single_bone_rig(2);  // 70,225 vertices: 32-bit indices
+  large.bind_mesh = test::grid(264, 2.0);
+  large.weights.joints.setZero(large.bind_mesh.num_vertices(), kMaxInfluences);
+  large.weights.weights.setZero(large.bind_mesh.num_vertices(), kMaxInfluences);
+  large.weights.weights.col(0).setOnes();
+  export_rig_gltf(large, dir / "large_mesh.glb");
+  expect_valid(dir / "large_mesh.glb");
+  Rig points = test::single_bone_rig(3);  // a point set: POINTS, no NORMAL
+  points.bind_mesh.F.resize(0, 3);
+  export_rig_gltf(points, dir / "points.glb");
+  expect_valid(dir / "points.glb");
   export_rig_gltf(test::single_bone_rig(0), dir / "no_frames.glb");
   expect_valid(dir / "no_frames.glb");
   export_rig_gltf(test::single_bone_rig(1), dir / "one_frame.glb");
@@ -139,12 +162,15 @@ TEST(GltfBlender, BonesRunFromJointToChildAndLeavesEndAtTheirTips) {
   const double scale = bounding_box(rig.bind_mesh.V).diagonal();
   for (int j = 0; j < rig.skeleton.size(); ++j) {
     const auto& joint = rig.skeleton.joints[j];
-    const auto bone = std::find_if(report.bones.begin(), report.bones.end(),
-                                   [&](const test::BlenderBone& b) { return b.name == joint.name; });
+    const auto bone =
+        std::find_if(report.bones.begin(), report.bones.end(),
+                     [&](const test::BlenderBone& b) { return b.name == joint.name; });
     ASSERT_NE(bone, report.bones.end()) << joint.name;
     const auto children = rig.skeleton.children()[j];
-    const Eigen::Vector3d tip = children.empty() ? layout.ends[0].position : rig.skeleton.joints[children[0]].position;
-    EXPECT_LE((bone->head - test::gltf_to_blender(joint.position)).norm(), 1e-5 * scale) << joint.name;
+    const Eigen::Vector3d tip =
+        children.empty() ? layout.ends[0].position : rig.skeleton.joints[children[0]].position;
+    EXPECT_LE((bone->head - test::gltf_to_blender(joint.position)).norm(), 1e-5 * scale)
+        << joint.name;
     EXPECT_LE((bone->tail - test::gltf_to_blender(tip)).norm(), 1e-5 * scale) << joint.name;
   }
 }
@@ -154,7 +180,8 @@ TEST(GltfBlender, BonesRunFromJointToChildAndLeavesEndAtTheirTips) {
 TEST(GltfClients, EveryGlbInCheckDirectory) {
   const char* env = std::getenv("BSC_GLTF_CHECK_DIR");
   const std::string dir = env ? env : "";
-  if (dir.empty()) GTEST_SKIP() << "set BSC_GLTF_CHECK_DIR to a directory of .glb files to check them";
+  if (dir.empty())
+    GTEST_SKIP() << "set BSC_GLTF_CHECK_DIR to a directory of .glb files to check them";
   BSC_REQUIRE_VALIDATOR();
   BSC_REQUIRE_BLENDER();
   int checked = 0;

@@ -26,8 +26,10 @@ struct GltfFile {
     std::string name;  // the URI, percent-decoded
     const std::string uri = json["buffers"][0]["uri"];
     for (size_t i = 0; i < uri.size(); ++i)
-      if (uri[i] == '%' && i + 2 < uri.size()) name += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16)), i += 2;
-      else name += uri[i];
+      if (uri[i] == '%' && i + 2 < uri.size())
+        name += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16)), i += 2;
+      else
+        name += uri[i];
     bin = test::read_text(gltf.parent_path() / name);
   }
   std::vector<float> floats(int accessor) const {
@@ -44,7 +46,8 @@ struct GltfFile {
 
 void expect_same_rig(const Rig& a, const Rig& b, double tolerance) {
   ASSERT_EQ(a.bind_mesh.num_vertices(), b.bind_mesh.num_vertices());
-  EXPECT_LE((a.bind_mesh.V - b.bind_mesh.V).cwiseAbs().maxCoeff(), tolerance) << "vertex order or positions";
+  EXPECT_LE((a.bind_mesh.V - b.bind_mesh.V).cwiseAbs().maxCoeff(), tolerance)
+      << "vertex order or positions";
   EXPECT_TRUE(a.bind_mesh.F == b.bind_mesh.F);
   ASSERT_EQ(a.skeleton.size(), b.skeleton.size());
   for (int j = 0; j < a.skeleton.size(); ++j) {
@@ -70,13 +73,16 @@ void expect_same_rig(const Rig& a, const Rig& b, double tolerance) {
       const auto& ga = a.frames[k].global[j];
       const auto& gb = b.frames[k].global[j];
       EXPECT_LE(ga.rotation.angularDistance(gb.rotation), 1e-5) << "frame " << k << " joint " << j;
-      EXPECT_LE((ga.translation - gb.translation).norm(), 10 * tolerance) << "frame " << k << " joint " << j;
+      EXPECT_LE((ga.translation - gb.translation).norm(), 10 * tolerance)
+          << "frame " << k << " joint " << j;
     }
   }
   EXPECT_LE(test::max_skinning_difference(a, b), 1e-5 * bounding_box(a.bind_mesh.V).diagonal());
 }
 
-Rig tree_rig(int depth, int frames) { return test::capsule_tree_rig(test::binary_tree_skeleton(depth), frames, 24, 3, 6); }
+Rig tree_rig(int depth, int frames) {
+  return test::capsule_tree_rig(test::binary_tree_skeleton(depth), frames, 24, 3, 6);
+}
 
 TEST(GltfExport, GlbRoundTripKeepsTheRig) {
   test::TempDir dir;
@@ -124,6 +130,35 @@ TEST(GltfExport, SingleBoneAndFrameCountsZeroAndOne) {
   }
 }
 
+// A rig whose bind mesh is `mesh`, every vertex on one joint, two frames.
+Rig one_joint_rig_on(const Mesh& mesh) {
+  Rig rig = test::single_bone_rig(2);
+  rig.bind_mesh = mesh;
+  const int n = mesh.num_vertices();
+  rig.weights.joints.setZero(n, kMaxInfluences);
+  rig.weights.weights.setZero(n, kMaxInfluences);
+  rig.weights.weights.col(0).setOnes();
+  return rig;
+}
+
+TEST(GltfExport, LargeMeshesUse32BitIndicesAndPointSetsPoints) {
+  test::TempDir dir;
+  const Rig large = one_joint_rig_on(test::grid(264, 2.0));  // 70,225 vertices
+  export_rig_gltf(large, dir / "large.gltf");
+  const GltfFile file(dir / "large.gltf");
+  const auto& prim = file.json["meshes"][0]["primitives"][0];
+  EXPECT_EQ(file.json["accessors"][prim["indices"].get<int>()]["componentType"], 5125);
+  expect_same_rig(large, import_rig_gltf(dir / "large.gltf"), 1e-6);
+
+  Mesh points = test::icosphere(2);
+  points.F.resize(0, 3);
+  const Rig cloud = one_joint_rig_on(points);
+  export_rig_gltf(cloud, dir / "points.gltf");
+  const GltfFile point_file(dir / "points.gltf");
+  EXPECT_EQ(point_file.json["meshes"][0]["primitives"][0]["mode"], 0);
+  expect_same_rig(cloud, import_rig_gltf(dir / "points.gltf"), 1e-6);
+}
+
 TEST(GltfExport, FileHoldsWhatClientsNeed) {
   test::TempDir dir;
   const Rig rig = test::capsule_chain_rig(4, 9, 30);
@@ -153,15 +188,16 @@ TEST(GltfExport, FileHoldsWhatClientsNeed) {
   ASSERT_GE(mesh_node, 0);
   const auto& node = j["nodes"][mesh_node];
   EXPECT_TRUE(node.contains("skin"));
-  EXPECT_FALSE(node.contains("translation") || node.contains("rotation") || node.contains("scale") ||
-               node.contains("matrix"));
+  EXPECT_FALSE(node.contains("translation") || node.contains("rotation") ||
+               node.contains("scale") || node.contains("matrix"));
   const auto& roots = j["scenes"][0]["nodes"];
   EXPECT_NE(std::find(roots.begin(), roots.end(), mesh_node), roots.end());
 
   // Joint names; the leaf end is a skin joint child of the leaf.
   const auto& skin = j["skins"][0];
   ASSERT_EQ(skin["joints"].size(), 5u);
-  for (int b = 0; b < 4; ++b) EXPECT_EQ(j["nodes"][skin["joints"][b].get<int>()]["name"], rig.skeleton.joints[b].name);
+  for (int b = 0; b < 4; ++b)
+    EXPECT_EQ(j["nodes"][skin["joints"][b].get<int>()]["name"], rig.skeleton.joints[b].name);
   const int end = skin["joints"][4];
   EXPECT_EQ(j["nodes"][end]["name"], "bone_3_end");
   const auto& leaf_children = j["nodes"][skin["joints"][3].get<int>()]["children"];
@@ -232,7 +268,7 @@ TEST(GltfExport, SkinAttributesSumToOneInFloatAsTheValidatorChecks) {
   for (int i = 0; i < n; ++i) {
     double sum = 0;
     for (int k = 0; k < 4; ++k) {
-      w.joints(i, k) = static_cast<int>(u(rng) * 6);                  // repeats happen
+      w.joints(i, k) = static_cast<int>(u(rng) * 6);                               // repeats happen
       w.weights(i, k) = i % 5 == 0 && k == 3 ? 0.0 : std::pow(u(rng), 3 + i % 7);  // tiny ones too
       if (i % 11 == 0) w.weights(i, k) = 1.0 / 3.0;
       sum += w.weights(i, k);
@@ -278,14 +314,17 @@ TEST(GltfBones, BonesPointAtTheirChildrenAndLeavesGetEnds) {
     const Eigen::Vector3d y = layout.bind_rotation[j] * Eigen::Vector3d::UnitY();
     EXPECT_NEAR(layout.bind_rotation[j].norm(), 1.0, 1e-12);
     Eigen::Vector3d aim = Eigen::Vector3d::Zero();
-    for (int c : children[j]) aim += rig.skeleton.joints[c].position - rig.skeleton.joints[j].position;
+    for (int c : children[j])
+      aim += rig.skeleton.joints[c].position - rig.skeleton.joints[j].position;
     if (children[j].empty()) {
-      const auto end = std::find_if(layout.ends.begin(), layout.ends.end(), [&](const BoneEnd& e) { return e.joint == j; });
+      const auto end = std::find_if(layout.ends.begin(), layout.ends.end(),
+                                    [&](const BoneEnd& e) { return e.joint == j; });
       ASSERT_NE(end, layout.ends.end());
       EXPECT_EQ(end->name, rig.skeleton.joints[j].name + "_end");
       aim = end->position - rig.skeleton.joints[j].position;
       // The leaf's cap extends half the incoming bone past the leaf: the end reaches its tip.
-      const Eigen::Vector3d incoming = rig.skeleton.joints[j].position - rig.skeleton.joints[rig.skeleton.joints[j].parent].position;
+      const Eigen::Vector3d incoming = rig.skeleton.joints[j].position -
+                                       rig.skeleton.joints[rig.skeleton.joints[j].parent].position;
       EXPECT_GT(aim.norm(), 0.5 * incoming.norm());
       EXPECT_GT(aim.normalized().dot(incoming.normalized()), 0.95);
     }
@@ -352,11 +391,12 @@ TEST(GltfImport, BadFilesAreInputErrorsNamingTheFile) {
   test::write_text(dir / "truncated.glb", glb.substr(0, glb.size() / 2));
   test::write_text(dir / "garbage.glb", "this is not glTF at all");
   test::write_text(dir / "empty.gltf", "");
-  test::write_text(dir / "no_skin.gltf", R"({"asset": {"version": "2.0"}, "nodes": [{"name": "a"}]})");
+  test::write_text(dir / "no_skin.gltf",
+                   R"({"asset": {"version": "2.0"}, "nodes": [{"name": "a"}]})");
   export_rig_gltf(rig, dir / "lost_bin.gltf");
   std::filesystem::remove(dir / "lost_bin.bin");
-  for (const std::string name : {"truncated.glb", "garbage.glb", "empty.gltf", "no_skin.gltf", "lost_bin.gltf",
-                                 "missing.glb"}) {
+  for (const std::string name : {"truncated.glb", "garbage.glb", "empty.gltf", "no_skin.gltf",
+                                 "lost_bin.gltf", "missing.glb"}) {
     try {
       import_rig_gltf(dir / name);
       ADD_FAILURE() << name << " was accepted";

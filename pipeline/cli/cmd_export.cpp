@@ -32,13 +32,14 @@ FrameRange parse_frame_range(const std::string& text, int count) {
     int value = 0;
     const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
     if (ec != std::errc() || ptr != part.data() + part.size() || value < 0)
-      throw InputError("", "--frames '" + text + "': '" + part + "' is not a frame index (a non-negative integer)");
+      throw InputError("", "--frames '" + text + "': '" + part +
+                               "' is not a frame index (a non-negative integer)");
     return value;
   };
   FrameRange r{parse(text.substr(0, colon), 0), parse(text.substr(colon + 1), count)};
   if (r.end > count)
-    throw InputError("", "--frames '" + text + "': the rig has " + std::to_string(count) + " frames (0.." +
-                             std::to_string(count - 1) + ")");
+    throw InputError("", "--frames '" + text + "': the rig has " + std::to_string(count) +
+                             " frames (0.." + std::to_string(count - 1) + ")");
   if (r.begin >= r.end) throw InputError("", "--frames '" + text + "' selects no frame");
   return r;
 }
@@ -73,7 +74,8 @@ void add_export_command(CLI::App& app, CommandRun& run) {
       if (!std::filesystem::is_directory(dir, ec)) throw InputError(opts->dir, "not a directory");
       const std::filesystem::path input = dir / "rig.glb";
       if (!std::filesystem::exists(input, ec))
-        throw InputError(input.string(), "no such file (run `bsc rig` with this output directory first)");
+        throw InputError(input.string(),
+                         "no such file (run `bsc rig` with this output directory first)");
       if (opts->fps_given && !(std::isfinite(opts->fps) && opts->fps > 0))
         throw InputError("", "--fps must be a positive number of frames per second");
 
@@ -89,16 +91,18 @@ void add_export_command(CLI::App& app, CommandRun& run) {
 
       Rig rig = import_rig_gltf(input);
       if (!opts->frames.empty()) {
-        const FrameRange range = parse_frame_range(opts->frames, static_cast<int>(rig.frames.size()));
-        rig.frames = std::vector<RigFrame>(rig.frames.begin() + range.begin, rig.frames.begin() + range.end);
+        const FrameRange range =
+            parse_frame_range(opts->frames, static_cast<int>(rig.frames.size()));
+        rig.frames =
+            std::vector<RigFrame>(rig.frames.begin() + range.begin, rig.frames.begin() + range.end);
       }
       if (opts->fps_given) rig.fps = opts->fps;
       export_rig_gltf(rig, out, {format});
       std::cout << "wrote " << out.string();
       if (format == GltfFormat::kGltf)
         std::cout << " and " << std::filesystem::path(out).replace_extension(".bin").string();
-      std::cout << " (" << rig.skeleton.size() << " joints, " << rig.frames.size() << " frames at " << rig.fps
-                << " fps)\n";
+      std::cout << " (" << rig.skeleton.size() << " joints, " << rig.frames.size() << " frames at "
+                << rig.fps << " fps)\n";
       return 0;
     };
   });

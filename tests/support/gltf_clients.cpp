@@ -24,15 +24,19 @@ std::string tail(const std::string& text, size_t n = 2000) {
 
 std::optional<std::string> gltf_validator_unavailable() {
   if (!command_exists("node")) return "node is not installed (scripts/install-deps.sh installs it)";
-  if (!std::filesystem::exists(gltf_tools_dir() / "node_modules" / "gltf-validator" / "package.json"))
-    return "the gltf-validator npm package is not installed in tests/gltf (run scripts/install-node-tools.sh)";
+  if (!std::filesystem::exists(gltf_tools_dir() / "node_modules" / "gltf-validator" /
+                               "package.json"))
+    return "the gltf-validator npm package is not installed in tests/gltf (run "
+           "scripts/install-node-tools.sh)";
   return std::nullopt;
 }
 
 std::optional<std::string> blender_unavailable() {
   static const std::optional<std::string> reason = []() -> std::optional<std::string> {
-    if (!command_exists("blender")) return "blender is not installed (scripts/install-deps.sh installs it)";
-    const auto r = run_command("blender -b --factory-startup --python-expr " + shell_quote("import numpy"), 120);
+    if (!command_exists("blender"))
+      return "blender is not installed (scripts/install-deps.sh installs it)";
+    const auto r = run_command(
+        "blender -b --factory-startup --python-expr " + shell_quote("import numpy"), 120);
     if (r.exit_code != 0 || r.out.find("Error") != std::string::npos)
       return "blender cannot import numpy (install python3-numpy): " + tail(r.out + r.err, 300);
     return std::nullopt;
@@ -41,11 +45,12 @@ std::optional<std::string> blender_unavailable() {
 }
 
 ValidatorReport run_gltf_validator(const std::filesystem::path& file) {
-  const auto r = run_command("node " + shell_quote((gltf_tools_dir() / "validate.js").string()) + " --json " +
-                                 shell_quote(file.string()),
+  const auto r = run_command("node " + shell_quote((gltf_tools_dir() / "validate.js").string()) +
+                                 " --json " + shell_quote(file.string()),
                              300);
   if (r.exit_code != 0 && r.exit_code != 1)
-    throw std::runtime_error("the glTF validator failed on " + file.string() + ": " + tail(r.err + r.out));
+    throw std::runtime_error("the glTF validator failed on " + file.string() + ": " +
+                             tail(r.err + r.out));
   const auto json = nlohmann::json::parse(r.out);
   const auto& issues = json.at("issues");
   ValidatorReport report;
@@ -54,19 +59,20 @@ ValidatorReport run_gltf_validator(const std::filesystem::path& file) {
   report.infos = issues.at("numInfos");
   report.hints = issues.at("numHints");
   std::ostringstream summary;
-  summary << report.errors << " errors, " << report.warnings << " warnings, " << report.infos << " infos, "
-          << report.hints << " hints";
+  summary << report.errors << " errors, " << report.warnings << " warnings, " << report.infos
+          << " infos, " << report.hints << " hints";
   report.summary = summary.str();
   static const char* severity[] = {"error", "warning", "info", "hint"};
   for (const auto& m : issues.at("messages")) {
     const int s = m.value("severity", 0);
-    report.issues += std::string(s >= 0 && s < 4 ? severity[s] : "?") + " " + m.value("code", "") + " " +
-                     m.value("pointer", "") + ": " + m.value("message", "") + "\n";
+    report.issues += std::string(s >= 0 && s < 4 ? severity[s] : "?") + " " + m.value("code", "") +
+                     " " + m.value("pointer", "") + ": " + m.value("message", "") + "\n";
   }
   return report;
 }
 
-BlenderReport run_blender_check(const std::filesystem::path& file, const std::vector<double>& times) {
+BlenderReport run_blender_check(const std::filesystem::path& file,
+                                const std::vector<double>& times) {
   TempDir dir;
   const auto out = dir / "blender.json";
   std::ostringstream list;
@@ -74,9 +80,9 @@ BlenderReport run_blender_check(const std::filesystem::path& file, const std::ve
   for (size_t i = 0; i < times.size(); ++i) list << (i ? "," : "") << times[i];
   const auto start = std::chrono::steady_clock::now();
   const auto r = run_command("blender -b --factory-startup --python " +
-                                 shell_quote((gltf_tools_dir() / "blender_check.py").string()) + " -- " +
-                                 shell_quote(std::filesystem::absolute(file).string()) + " " +
-                                 shell_quote(out.string()) + " " + shell_quote(list.str()),
+                                 shell_quote((gltf_tools_dir() / "blender_check.py").string()) +
+                                 " -- " + shell_quote(std::filesystem::absolute(file).string()) +
+                                 " " + shell_quote(out.string()) + " " + shell_quote(list.str()),
                              600);
   BlenderReport report;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -85,15 +91,16 @@ BlenderReport run_blender_check(const std::filesystem::path& file, const std::ve
                              std::to_string(r.exit_code) + "): " + tail(r.out + r.err));
   const auto json = nlohmann::json::parse(read_text(out));
   if (!json.value("ok", false))
-    throw std::runtime_error("blender could not import " + file.string() + ": " + json.value("error", std::string("?")) +
-                             "\n" + tail(r.out + r.err));
+    throw std::runtime_error("blender could not import " + file.string() + ": " +
+                             json.value("error", std::string("?")) + "\n" + tail(r.out + r.err));
   report.armatures = json.value("armatures", 0);
   report.meshes = json.value("meshes", 0);
   report.vertices = json.value("vertices", 0);
   report.scene_fps = json.value("scene_fps", 0.0);
   auto vec = [](const nlohmann::json& a) { return Eigen::Vector3d(a.at(0), a.at(1), a.at(2)); };
   for (const auto& b : json.value("bones", nlohmann::json::array()))
-    report.bones.push_back({b.at("name"), b.at("parent").is_null() ? "" : b.at("parent").get<std::string>(),
+    report.bones.push_back({b.at("name"),
+                            b.at("parent").is_null() ? "" : b.at("parent").get<std::string>(),
                             vec(b.at("head")), vec(b.at("tail"))});
   if (json.contains("action")) {
     const auto& a = json.at("action");
@@ -125,8 +132,10 @@ std::vector<int> check_frames(const Rig& rig) {
   return frames;
 }
 
-std::vector<double> blender_deviation(const Rig& rig, const std::vector<int>& frames, const BlenderReport& report) {
-  if (report.positions.size() != frames.size()) throw std::runtime_error("blender evaluated a different number of frames");
+std::vector<double> blender_deviation(const Rig& rig, const std::vector<int>& frames,
+                                      const BlenderReport& report) {
+  if (report.positions.size() != frames.size())
+    throw std::runtime_error("blender evaluated a different number of frames");
   const double diagonal = bounding_box(rig.bind_mesh.V).diagonal();
   std::vector<double> deviation;
   for (size_t f = 0; f < frames.size(); ++f) {
@@ -137,7 +146,8 @@ std::vector<double> blender_deviation(const Rig& rig, const std::vector<int>& fr
                                std::to_string(expected.rows()));
     double worst = 0;
     for (Eigen::Index i = 0; i < got.rows(); ++i)
-      worst = std::max(worst, (gltf_to_blender(expected.row(i).transpose()) - got.row(i).transpose()).norm());
+      worst = std::max(
+          worst, (gltf_to_blender(expected.row(i).transpose()) - got.row(i).transpose()).norm());
     deviation.push_back(worst / diagonal);
   }
   return deviation;

@@ -38,7 +38,8 @@ struct BlenderReport {
   double seconds = 0;               // wall time of the Blender run
 };
 // Throws std::runtime_error when Blender fails.
-BlenderReport run_blender_check(const std::filesystem::path& file, const std::vector<double>& times);
+BlenderReport run_blender_check(const std::filesystem::path& file,
+                                const std::vector<double>& times);
 
 // glTF (y-up) to Blender (z-up): (x, y, z) -> (x, -z, y).
 Eigen::Vector3d gltf_to_blender(const Eigen::Vector3d& p);
@@ -48,6 +49,7 @@ std::vector<int> check_frames(const Rig& rig);
 
 // Per checked frame, max |Blender vertex - skin_vertices(rig)| / bind bounding-box diagonal;
 // throws std::runtime_error when the vertex counts differ.
-std::vector<double> blender_deviation(const Rig& rig, const std::vector<int>& frames, const BlenderReport& report);
+std::vector<double> blender_deviation(const Rig& rig, const std::vector<int>& frames,
+                                      const BlenderReport& report);
 
 }  // namespace bsc::test

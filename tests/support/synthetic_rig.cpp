@@ -21,11 +21,13 @@ struct MeshBuilder {
 
   // Capsule from `a` along `dir` (its length), radius r; weight(s) gives a vertex's
   // influences from its parameter s in [0, 1] along the axis.
-  void add_capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& dir, double r, int rings, int segments,
+  void add_capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& dir, double r, int rings,
+                   int segments,
                    const std::function<std::vector<std::pair<int, double>>(double)>& weight) {
     const double length = dir.norm();
     const Mesh c = capsule(length, r, rings, segments);
-    const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), dir);
+    const Eigen::Quaterniond turn =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), dir);
     const int base = static_cast<int>(V.size());
     for (int i = 0; i < c.num_vertices(); ++i) {
       const Eigen::Vector3d local = c.V.row(i).transpose();
@@ -45,7 +47,8 @@ struct MeshBuilder {
     rig.weights.weights.setZero(n, kMaxInfluences);
     for (int i = 0; i < n; ++i) {
       auto list = influences[i];
-      std::sort(list.begin(), list.end(), [](const auto& x, const auto& y) { return x.second > y.second; });
+      std::sort(list.begin(), list.end(),
+                [](const auto& x, const auto& y) { return x.second > y.second; });
       list.resize(std::min<size_t>(list.size(), kMaxInfluences));
       double sum = 0;
       for (const auto& [j, w] : list) sum += w;
@@ -60,7 +63,9 @@ struct MeshBuilder {
 void add_frames(Rig& rig, int frames, const PoseFunction& pose, double drift) {
   for (int k = 0; k < frames; ++k) {
     const double phase = 2 * M_PI * k / std::max(frames, 1);
-    const Eigen::Vector3d offset = drift * Eigen::Vector3d(std::sin(phase), 0.5 * std::sin(2 * phase), 0.3 * std::cos(phase) - 0.3);
+    const Eigen::Vector3d offset =
+        drift *
+        Eigen::Vector3d(std::sin(phase), 0.5 * std::sin(2 * phase), 0.3 * std::cos(phase) - 0.3);
     rig.frames.push_back({"synthetic/frame_" + std::to_string(k) + ".obj",
                           forward_kinematics(rig.skeleton, pose, offset, k)});
   }
@@ -68,7 +73,8 @@ void add_frames(Rig& rig, int frames, const PoseFunction& pose, double drift) {
 
 }  // namespace
 
-std::vector<RigidTransform> forward_kinematics(const Skeleton& skeleton, const PoseFunction& rotation,
+std::vector<RigidTransform> forward_kinematics(const Skeleton& skeleton,
+                                               const PoseFunction& rotation,
                                                const Eigen::Vector3d& root_offset, int frame) {
   std::vector<RigidTransform> global(skeleton.size());
   for (int j : skeleton.topological_order()) {
@@ -102,7 +108,8 @@ PoseFunction swinging_pose(int joints, int frames, double amplitude, unsigned se
   };
 }
 
-Rig capsule_tree_rig(const Skeleton& skeleton, int frames, double fps, int rings, int segments, unsigned seed) {
+Rig capsule_tree_rig(const Skeleton& skeleton, int frames, double fps, int rings, int segments,
+                     unsigned seed) {
   Rig rig;
   rig.source_file = "synthetic/tree_source.obj";
   rig.skeleton = skeleton;
@@ -126,15 +133,17 @@ Rig capsule_tree_rig(const Skeleton& skeleton, int frames, double fps, int rings
   for (int j = 0; j < skeleton.size(); ++j) {  // a cap past every leaf, driven by the leaf
     if (!children[j].empty()) continue;
     const int p = skeleton.joints[j].parent;
-    const Eigen::Vector3d incoming = p >= 0 ? Eigen::Vector3d(skeleton.joints[j].position - skeleton.joints[p].position)
-                                            : Eigen::Vector3d(0, 0.6, 0);
+    const Eigen::Vector3d incoming =
+        p >= 0 ? Eigen::Vector3d(skeleton.joints[j].position - skeleton.joints[p].position)
+               : Eigen::Vector3d(0, 0.6, 0);
     const Eigen::Vector3d dir = 0.5 * incoming;
-    mesh.add_capsule(skeleton.joints[j].position, dir, 0.5 * dir.norm(), rings, segments, [=](double s) {
-      const double to_parent = p >= 0 ? 0.3 * smoothstep((0.4 - s) / 0.4) : 0.0;
-      std::vector<std::pair<int, double>> w{{j, 1 - to_parent}};
-      if (to_parent > 0) w.push_back({p, to_parent});
-      return w;
-    });
+    mesh.add_capsule(skeleton.joints[j].position, dir, 0.5 * dir.norm(), rings, segments,
+                     [=](double s) {
+                       const double to_parent = p >= 0 ? 0.3 * smoothstep((0.4 - s) / 0.4) : 0.0;
+                       std::vector<std::pair<int, double>> w{{j, 1 - to_parent}};
+                       if (to_parent > 0) w.push_back({p, to_parent});
+                       return w;
+                     });
   }
   mesh.fill(rig);
   add_frames(rig, frames, swinging_pose(skeleton.size(), frames, 0.6, seed), 0.2);
@@ -147,7 +156,8 @@ Rig capsule_chain_rig(int joints, int frames, double fps, double length) {
   rig.fps = fps;
   const double seg = length / joints;
   for (int j = 0; j < joints; ++j)
-    rig.skeleton.joints.push_back({"bone_" + std::to_string(j), j - 1, Eigen::Vector3d(0, j * seg, 0)});
+    rig.skeleton.joints.push_back(
+        {"bone_" + std::to_string(j), j - 1, Eigen::Vector3d(0, j * seg, 0)});
   rig.bind_mesh = capsule(length, 0.12 * length, 6, 16);
   const int n = rig.bind_mesh.num_vertices();
   rig.weights.joints.setZero(n, kMaxInfluences);
@@ -171,8 +181,9 @@ Rig capsule_chain_rig(int joints, int frames, double fps, double length) {
   // Bend about z and twist about y, phases shifted along the chain.
   const PoseFunction pose = [=](int j, int k) {
     const double t = 2 * M_PI * k / std::max(frames, 1);
-    return Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * std::sin(t + 0.7 * j), Eigen::Vector3d::UnitZ()) *
-                              Eigen::AngleAxisd(0.4 * std::cos(t - 0.3 * j), Eigen::Vector3d::UnitY()));
+    return Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.5 * std::sin(t + 0.7 * j), Eigen::Vector3d::UnitZ()) *
+        Eigen::AngleAxisd(0.4 * std::cos(t - 0.3 * j), Eigen::Vector3d::UnitY()));
   };
   add_frames(rig, frames, pose, 0.3);
   return rig;
@@ -203,12 +214,15 @@ Skeleton binary_tree_skeleton(int depth, double trunk_length) {
     const Branch b = open[k];
     if (b.level >= depth) continue;
     // Two children, spread by +-35 degrees in a plane that turns by 90 degrees per level.
-    const Eigen::Vector3d side = (b.level % 2 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d side =
+        (b.level % 2 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ());
     for (int c = 0; c < 2; ++c) {
       const Eigen::Vector3d axis = b.direction.cross(side).normalized();
-      const Eigen::Vector3d d = Eigen::AngleAxisd((c ? 1 : -1) * 35.0 * M_PI / 180, axis) * b.direction;
+      const Eigen::Vector3d d =
+          Eigen::AngleAxisd((c ? 1 : -1) * 35.0 * M_PI / 180, axis) * b.direction;
       const int index = s.size();
-      s.joints.push_back({"branch_" + std::to_string(index), b.joint, s.joints[b.joint].position + b.length * b.direction});
+      s.joints.push_back({"branch_" + std::to_string(index), b.joint,
+                          s.joints[b.joint].position + b.length * b.direction});
       open.push_back({index, d.normalized(), 0.8 * b.length, b.level + 1});
     }
   }
@@ -232,7 +246,8 @@ Rig single_bone_rig(int frames, double fps) {
 double max_skinning_difference(const Rig& a, const Rig& b) {
   double worst = 0;
   for (size_t k = 0; k < std::min(a.frames.size(), b.frames.size()); ++k) {
-    const Vertices va = skin_vertices(a, a.frames[k].global), vb = skin_vertices(b, b.frames[k].global);
+    const Vertices va = skin_vertices(a, a.frames[k].global),
+                   vb = skin_vertices(b, b.frames[k].global);
     worst = std::max(worst, (va - vb).rowwise().norm().maxCoeff());
   }
   return worst;

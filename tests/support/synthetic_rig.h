@@ -12,7 +12,8 @@ namespace bsc::test {
 using PoseFunction = std::function<Eigen::Quaterniond(int joint, int frame)>;
 
 // G_j(k) = G_parent(k) * [R_j(k) | p_j - p_parent], root: [R_root(k) | p_root + root_offset(k)].
-std::vector<RigidTransform> forward_kinematics(const Skeleton& skeleton, const PoseFunction& rotation,
+std::vector<RigidTransform> forward_kinematics(const Skeleton& skeleton,
+                                               const PoseFunction& rotation,
                                                const Eigen::Vector3d& root_offset, int frame);
 
 // Smooth deterministic pose: every joint swings about its own random axis (seeded) with
@@ -22,8 +23,8 @@ PoseFunction swinging_pose(int joints, int frames, double amplitude, unsigned se
 // One capsule per bone (parent -> child), plus a cap past every leaf; the vertices blend
 // from the bone's joint to the child near the child, from the grandparent near the parent
 // (up to three influences). `rings`/`segments` set each capsule's resolution.
-Rig capsule_tree_rig(const Skeleton& skeleton, int frames, double fps, int rings = 4, int segments = 8,
-                     unsigned seed = 1);
+Rig capsule_tree_rig(const Skeleton& skeleton, int frames, double fps, int rings = 4,
+                     int segments = 8, unsigned seed = 1);
 
 // A single capsule (length `length` along +y from the origin) on a straight chain of
 // `joints` joints, Gaussian weights on the four nearest joints; posed by swinging_pose.

@@ -18,9 +18,9 @@ constexpr double kMaxBlenderDeviation = 1e-4;
 bool check(const std::filesystem::path& file, bool allow_warnings) {
   bool ok = true;
   const bsc::Rig rig = bsc::import_rig_gltf(file);
-  std::cout << file.string() << ": " << std::filesystem::file_size(file) << " bytes, " << rig.bind_mesh.num_vertices()
-            << " vertices, " << rig.skeleton.size() << " joints, " << rig.frames.size() << " frames at " << rig.fps
-            << " fps\n";
+  std::cout << file.string() << ": " << std::filesystem::file_size(file) << " bytes, "
+            << rig.bind_mesh.num_vertices() << " vertices, " << rig.skeleton.size() << " joints, "
+            << rig.frames.size() << " frames at " << rig.fps << " fps\n";
 
   const auto validator = bsc::test::run_gltf_validator(file);
   std::cout << "  validator: " << validator.summary << '\n' << validator.issues;
@@ -31,9 +31,10 @@ bool check(const std::filesystem::path& file, bool allow_warnings) {
   for (int k : frames) times.push_back(k / rig.fps);
   const auto blender = bsc::test::run_blender_check(file, times);
   const int bones = rig.skeleton.size() + static_cast<int>(bsc::bone_layout(rig).ends.size());
-  std::cout << "  blender: " << blender.armatures << " armature(s), " << blender.bones.size() << " bones (file: "
-            << bones << " skin joints), " << blender.vertices << " vertices, action frames " << blender.frame_start
-            << ".." << blender.frame_end << " at scene " << blender.scene_fps << " fps, " << blender.keys_min
+  std::cout << "  blender: " << blender.armatures << " armature(s), " << blender.bones.size()
+            << " bones (file: " << bones << " skin joints), " << blender.vertices
+            << " vertices, action frames " << blender.frame_start << ".." << blender.frame_end
+            << " at scene " << blender.scene_fps << " fps, " << blender.keys_min
             << " keys per curve, " << blender.seconds << " s\n";
   if (blender.armatures != 1 || static_cast<int>(blender.bones.size()) != bones) ok = false;
   if (!rig.frames.empty() && (blender.keys_min != static_cast<int>(rig.frames.size()) ||
@@ -59,17 +60,20 @@ int main(int argc, char** argv) {
   bool allow_warnings = false;
   std::vector<std::filesystem::path> files;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--allow-warnings") == 0) allow_warnings = true;
+    if (std::strcmp(argv[i], "--allow-warnings") == 0)
+      allow_warnings = true;
     else if (argv[i][0] == '-') {
       std::cerr << "usage: bsc-gltf-check [--allow-warnings] FILE...\n";
       return 2;
-    } else files.emplace_back(argv[i]);
+    } else
+      files.emplace_back(argv[i]);
   }
   if (files.empty()) {
     std::cerr << "usage: bsc-gltf-check [--allow-warnings] FILE...\n";
     return 2;
   }
-  for (const auto& why : {bsc::test::gltf_validator_unavailable(), bsc::test::blender_unavailable()})
+  for (const auto& why :
+       {bsc::test::gltf_validator_unavailable(), bsc::test::blender_unavailable()})
     if (why) {
       std::cerr << "bsc-gltf-check: " << *why << '\n';
       return 2;
