@@ -440,6 +440,17 @@ void export_rig_gltf(const Rig& rig, const std::filesystem::path& out,
     throw InputError(out.string(), "cannot export the rig: " + problem);
   if (rig.bind_mesh.num_vertices() == 0)
     throw InputError(out.string(), "cannot export a rig without vertices");
+  const auto& F = rig.bind_mesh.F;
+  if (F.size() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= rig.bind_mesh.num_vertices()))
+    throw InputError(out.string(), "cannot export the rig: a face refers to a vertex out of range");
+  if (!rig.bind_mesh.V.allFinite())
+    throw InputError(out.string(), "cannot export the rig: a bind-mesh vertex is not finite");
+  for (size_t k = 0; k < rig.frames.size(); ++k)
+    for (const auto& g : rig.frames[k].global)
+      if (!g.rotation.coeffs().allFinite() || !g.translation.allFinite() ||
+          g.rotation.norm() < 1e-6)
+        throw InputError(out.string(), "cannot export the rig: frame " + std::to_string(k) +
+                                           " has a transform that is not finite or not a rotation");
   tinygltf::Model model;
   try {
     model = build_model(rig);

@@ -197,6 +197,27 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
   const Reader reader(model, file);
   const int num_nodes = static_cast<int>(model.nodes.size());
 
+  // The node forest: one parent at most, no cycle (walks up the tree must end).
+  std::vector<int> parent_node(num_nodes, -1);
+  for (int i = 0; i < num_nodes; ++i)
+    for (int c : model.nodes[i].children) {
+      if (c < 0 || c >= num_nodes || parent_node[c] != -1)
+        reader.fail("the node hierarchy is not a forest (node " + std::to_string(c) + ")");
+      parent_node[c] = i;
+    }
+  std::vector<char> reaches_root(num_nodes, 0);
+  for (int i = 0; i < num_nodes; ++i) {
+    std::vector<int> path;
+    int n = i;
+    while (n >= 0 && !reaches_root[n] && static_cast<int>(path.size()) <= num_nodes) {
+      path.push_back(n);
+      n = parent_node[n];
+    }
+    if (static_cast<int>(path.size()) > num_nodes)
+      reader.fail("the node hierarchy has a cycle through node " + std::to_string(i));
+    for (int p : path) reaches_root[p] = 1;
+  }
+
   // The skinned mesh and its skin.
   int mesh_node = -1;
   for (int i = 0; i < num_nodes && mesh_node < 0; ++i)
@@ -210,19 +231,14 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
   const int skin_size = static_cast<int>(skin.joints.size());
 
   // Skeleton joints: skin joints that are not bone-end markers.
-  std::vector<int> parent_node(num_nodes, -1);
-  for (int i = 0; i < num_nodes; ++i)
-    for (int c : model.nodes[i].children) {
-      if (c < 0 || c >= num_nodes || parent_node[c] != -1)
-        reader.fail("the node hierarchy is not a forest");
-      parent_node[c] = i;
-    }
   std::vector<int> joint_of_node(num_nodes, -1);  // node -> skeleton joint
   std::vector<int> joint_of_skin(skin_size, -1);  // skin joint -> skeleton joint (end -> its leaf)
   std::vector<int> skeleton_nodes, skeleton_skin_index;
   for (int s = 0; s < skin_size; ++s) {
     const int node = skin.joints[s];
     if (node < 0 || node >= num_nodes) reader.fail("the skin refers to a missing node");
+    if (std::count(skin.joints.begin(), skin.joints.end(), node) > 1)
+      reader.fail("the skin lists node " + std::to_string(node) + " more than once");
     if (model.nodes[node].extras.IsObject() && model.nodes[node].extras.Has("bsc_end_of")) continue;
     joint_of_node[node] = static_cast<int>(skeleton_nodes.size());
     joint_of_skin[s] = joint_of_node[node];

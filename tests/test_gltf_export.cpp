@@ -366,6 +366,15 @@ TEST(GltfExport, RejectsBadRigsAndFormatsWithoutTouchingTheOldFile) {
   bad.frames[1].global.pop_back();
   EXPECT_THROW(export_rig_gltf(bad, dir / "rig.glb"), InputError);
   bad = good;
+  bad.bind_mesh.F(0, 1) = bad.bind_mesh.num_vertices();
+  EXPECT_THROW(export_rig_gltf(bad, dir / "rig.glb"), InputError);
+  bad = good;
+  bad.bind_mesh.V(3, 1) = std::nan("");
+  EXPECT_THROW(export_rig_gltf(bad, dir / "rig.glb"), InputError);
+  bad = good;
+  bad.frames[2].global[1].translation.x() = INFINITY;
+  EXPECT_THROW(export_rig_gltf(bad, dir / "rig.glb"), InputError);
+  bad = good;
   bad.fps = 0;
   EXPECT_THROW(export_rig_gltf(bad, dir / "rig.glb"), InputError);
   EXPECT_THROW(export_rig_gltf(good, dir / "rig.glb", {GltfFormat::kGltf}), InputError);
@@ -393,10 +402,13 @@ TEST(GltfImport, BadFilesAreInputErrorsNamingTheFile) {
   test::write_text(dir / "empty.gltf", "");
   test::write_text(dir / "no_skin.gltf",
                    R"({"asset": {"version": "2.0"}, "nodes": [{"name": "a"}]})");
+  test::write_text(
+      dir / "cycle.gltf",
+      R"({"asset": {"version": "2.0"}, "nodes": [{"children": [1]}, {"children": [0]}]})");
   export_rig_gltf(rig, dir / "lost_bin.gltf");
   std::filesystem::remove(dir / "lost_bin.bin");
   for (const std::string name : {"truncated.glb", "garbage.glb", "empty.gltf", "no_skin.gltf",
-                                 "lost_bin.gltf", "missing.glb"}) {
+                                 "cycle.gltf", "lost_bin.gltf", "missing.glb"}) {
     try {
       import_rig_gltf(dir / name);
       ADD_FAILURE() << name << " was accepted";

@@ -49,7 +49,10 @@ TEST(Sequence, ParallelLoadMatchesSerialAndIsolatesABadFrame) {
   std::vector<std::filesystem::path> files;
   for (int i = 0; i < 12; ++i) {
     Mesh m = test::icosphere(2, 1.0 + i);
-    files.push_back(dir / ("f" + std::to_string(i) + ".obj"));
+    std::string name = "f";  // appended, not "f" + ...: GCC 12 warns falsely (-Wrestrict)
+    name += std::to_string(i);
+    name += ".obj";
+    files.push_back(dir / name);
     write_obj(files.back(), m);
   }
   test::write_text(files[5], "garbage\n");

@@ -220,7 +220,10 @@ CommandResult run_command(const std::string& command, int timeout_seconds) {
 
 CommandResult run_bsc(const std::vector<std::string>& arguments, int timeout_seconds) {
   std::string command = shell_quote(BSC_CLI_PATH);
-  for (const auto& a : arguments) command += " " + shell_quote(a);
+  for (const auto& a : arguments) {
+    command += ' ';  // not " " + ...: GCC 12 warns falsely (-Wrestrict) on that
+    command += shell_quote(a);
+  }
   return run_command(command, timeout_seconds);
 }
 
