@@ -7,7 +7,7 @@ target_include_directories(bsc_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsc_pipeline
   PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE nanoflann::nanoflann bsc_flow
-  PRIVATE OpenMeshCore OpenMeshTools bsc_cholmod Spectra::Spectra)
+  PRIVATE OpenMeshCore OpenMeshTools bsc_cholmod Spectra::Spectra TinyGLTF::TinyGLTF)
 target_compile_definitions(bsc_pipeline PUBLIC BSC_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(cli)

@@ -11,6 +11,10 @@ target_compile_definitions(bsc_test_support PUBLIC
   BSC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   BSC_CLI_PATH="$<TARGET_FILE:bsc>")
 
+# Real-client checks of exported glTF (tests/gltf, test_gltf_clients): also run them on every
+# .glb in this directory (or in the BSC_GLTF_CHECK_DIR environment variable of `ctest`).
+set(BSC_GLTF_CHECK_DIR "" CACHE PATH "Directory of .glb files for the glTF client checks (optional)")
+
 # One executable per test_*.cpp. Files named test_*threads*.cpp carry the label
 # "threads" (the ThreadSanitizer job runs those); test_*viewer*/engine* need the engine.
 file(GLOB BSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -25,9 +29,29 @@ foreach(source ${BSC_TEST_SOURCES})
     target_link_libraries(${name} PRIVATE bsc_engine)
   endif()
   add_dependencies(${name} bsc)
+  set(properties LABELS unit)
+  if(name STREQUAL "test_gltf_clients" AND BSC_GLTF_CHECK_DIR)
+    list(APPEND properties ENVIRONMENT "BSC_GLTF_CHECK_DIR=${BSC_GLTF_CHECK_DIR}")
+  endif()
+  gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 60)
+  # More than one label cannot pass through gtest_discover_tests' PROPERTIES (the list is
+  # split into separate arguments: only "unit" would stick), so extra labels are set by a
+  # script ctest runs after the discovered tests are defined (${name}_TESTS lists them).
   set(labels unit)
   if(name MATCHES "threads")
     list(APPEND labels threads)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  if(name STREQUAL "test_gltf_clients")
+    list(APPEND labels gltf-clients)
+  endif()
+  if(NOT labels STREQUAL "unit")
+    set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${label_script}"
+      "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_script}")
+  endif()
 endforeach()
+
+# bsc-gltf-check FILE...: the client checks on any .glb / .gltf (scripts/check-gltf.sh).
+add_executable(bsc-gltf-check ${CMAKE_CURRENT_SOURCE_DIR}/tools/bsc_gltf_check.cpp)
+target_link_libraries(bsc-gltf-check PRIVATE bsc_test_support)
