@@ -1,6 +1,7 @@
 #include "base_point_matching.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -88,6 +89,61 @@ std::vector<BasePointMatch> match_base_points(const BasePointSet& source, const 
     if (static_cast<int>(out.size()) >= options.hypotheses) break;
   }
   return out;
+}
+
+std::vector<int> base_point_symmetry(const BasePointSet& points, double max_distortion, double unmatched_cost) {
+  const int m = static_cast<int>(points.vertices.size());
+  std::vector<int> partner(m, -2), best;
+  double best_score = std::numeric_limits<double>::infinity();
+  double best_distortion = 0;
+  // Enumerate involutions: each point fixed, left out, or swapped with a later one.
+  auto evaluate = [&] {
+    int swaps = 0, left_out = 0;
+    double sum = 0;
+    int terms = 0;
+    for (int a = 0; a < m; ++a) {
+      if (partner[a] < 0) {
+        ++left_out;
+        continue;
+      }
+      if (partner[a] != a) ++swaps;
+      for (int b = a + 1; b < m; ++b) {
+        if (partner[b] < 0) continue;
+        sum += std::abs(points.geodesics(a, b) - points.geodesics(partner[a], partner[b]));
+        ++terms;
+      }
+    }
+    if (swaps == 0 || terms < 3) return;
+    const double distortion = sum / terms;
+    const double score = distortion + unmatched_cost * left_out;
+    if (score < best_score) {
+      best_score = score;
+      best_distortion = distortion;
+      best = partner;
+    }
+  };
+  std::function<void(int)> recurse = [&](int i) {
+    while (i < m && partner[i] != -2) ++i;
+    if (i == m) {
+      evaluate();
+      return;
+    }
+    partner[i] = i;
+    recurse(i + 1);
+    partner[i] = -1;
+    recurse(i + 1);
+    for (int j = i + 1; j < m; ++j) {
+      if (partner[j] != -2) continue;
+      partner[i] = j;
+      partner[j] = i;
+      recurse(i + 1);
+      partner[j] = -2;
+    }
+    partner[i] = -2;
+  };
+  if (m <= 10) recurse(0);
+  if (best.empty() || best_distortion > max_distortion) return {};
+  return best;
 }
 
 }  // namespace bsc

@@ -36,4 +36,11 @@ struct BasePointMatch {
 std::vector<BasePointMatch> match_base_points(const BasePointSet& source, const BasePointSet& target,
                                              const BasePointMatchOptions& options = {});
 
+// The shape's own left/right symmetry on its base points: the involution (points swapped
+// in pairs, others fixed or left out) other than the identity that best preserves the
+// pairwise geodesics. Returns partner[i] (i itself when fixed, -1 when left out), or an
+// empty vector when no involution keeps the mean distortion under `max_distortion`.
+std::vector<int> base_point_symmetry(const BasePointSet& points, double max_distortion,
+                                     double unmatched_cost = 0.01);
+
 }  // namespace bsc

@@ -1,0 +1,75 @@
+// bsc correspond SOURCE TARGET --out MAP: the dense map, one 0-based target vertex index
+// per line, line i for source vertex i (the files' own vertex numbering).
+// bsc eval-correspond SOURCE TARGET...: geodesic error against the identity (only for
+// sequences that share one connectivity, for evaluation).
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "atomic_file.h"
+#include "cli_support.h"
+#include "commands.h"
+#include "correspondence.h"
+#include "correspondence_eval.h"
+#include "errors.h"
+#include "sequence.h"
+#include "validation.h"
+
+namespace bsc::cli {
+namespace {
+
+nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t) {
+  nlohmann::ordered_json j;
+  auto& pairs = j["base_points"] = nlohmann::ordered_json::array();
+  for (const auto& [a, b] : r.base_pairs) pairs.push_back({{"source", s.file_index[a]}, {"target", t.file_index[b]}});
+  j["symmetry"] = {{"decision", r.mirrored_intrinsic_best ? "mirror of the intrinsic best rejected" : "intrinsic best kept"},
+                   {"orientation_score", r.orientation_score},
+                   {"confidence", r.confidence}};
+  j["embedding_residual"] = r.embedding_residual;
+  j["timings_ms"] = r.timings_ms;
+  return j;
+}
+
+void add_correspond_command(CLI::App& app, CommandRun& run) {
+  auto* cmd = app.add_subcommand("correspond", "Dense correspondence from a source mesh to a target mesh");
+  struct Options {
+    std::string source, target, out;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("SOURCE", o->source, "Source mesh")->required();
+  cmd->add_option("TARGET", o->target, "Target mesh")->required();
+  cmd->add_option("--out", o->out, "Map file: line i holds the target vertex of source vertex i")->required();
+  cmd->add_flag("--json", o->json, "Print per-stage timings, base points and the symmetry decision as JSON");
+  cmd->callback([&run, o] {
+    run = [o] {
+      const LoadedMesh s = load_mesh(o->source), t = load_mesh(o->target);
+      CorrespondenceOptions options;
+      auto& cancel = interrupt_token();
+      const ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);
+      const ShapeFeatures ft = shape_features(t.mesh, options, false, &cancel);
+      const CorrespondenceResult r = correspond(fs, ft, options, &cancel);
+      // Lines follow the source file's numbering; vertices the loader dropped get -1.
+      int file_vertices = 0;
+      for (int v : s.file_index) file_vertices = std::max(file_vertices, v + 1);
+      std::vector<int> by_file(file_vertices, -1);
+      for (size_t i = 0; i < r.map.size(); ++i) by_file[s.file_index[i]] = t.file_index[r.map[i]];
+      write_file_atomically(o->out, [&](std::ostream& out) {
+        for (int v : by_file) out << v << '\n';
+      });
+      if (o->json) {
+        auto j = result_json(r, s, t);
+        for (const auto& [k, v] : fs.timings_ms) j["source_timings_ms"][k] = v;
+        for (const auto& [k, v] : ft.timings_ms) j["target_timings_ms"][k] = v;
+        std::cout << j.dump(2) << '\n';
+      }
+      return 0;
+    };
+  });
+}
+
+BSC_REGISTER_COMMAND(30, add_correspond_command);
+
+}  // namespace
+}  // namespace bsc::cli

@@ -1,0 +1,84 @@
+#pragma once
+// BSC dense correspondence (paper section 3; method.md sections 3-4): SIHKS base points on
+// both shapes, matched by descriptor and geodesic consistency; the left/right choice made
+// by orientation; every vertex embedded by its geodesic distances to the matched base
+// points (plus orientation-aware features); the map as a min-cost flow in that embedding;
+// then refined with more landmarks carried over by the first map.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "assignment.h"
+#include "base_point_matching.h"
+#include "base_points.h"
+#include "mesh.h"
+#include "parallel.h"
+
+namespace bsc {
+
+struct MeshOperators;
+class FastMarching;
+class HeatGeodesicSolver;
+
+struct CorrespondenceOptions {
+  int spectrum_size = 40;          // eigenpairs for the SIHKS of base points
+  BasePointOptions base_points;
+  BasePointMatchOptions matching;
+  // Weight of the orientation-aware features in the embedding, in units of sqrt(area):
+  // they separate front from back of the torso and left from right, which distances to a
+  // few extremities cannot.
+  double orientation_weight = 0.08;
+  int orientation_pairs = 10;      // base-point pairs whose signed gradient angle is used
+  int hypotheses = 4;              // intrinsic matchings tested for orientation (plus their mirrors)
+  // A hypothesis is accepted as orientation-preserving from this correlation on.
+  double min_orientation = 0.3;
+  // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
+  // points still taken as the shape's left/right symmetry.
+  double symmetry_max_distortion = 0.05;
+  int landmarks = 24;              // refinement landmarks (source farthest-point samples)
+  int refinement_rounds = 2;
+  // Landmark images are the mapped centroid of the source patch of this radius around
+  // each landmark (relative to sqrt(area)): averaging beats one vertex's noisy image.
+  double landmark_patch = 0.04;
+  AssignmentOptions assignment;
+};
+
+// What correspondence needs of one shape; built once per mesh (the source's is shared by
+// every frame of a sequence).
+struct ShapeFeatures {
+  Mesh mesh;
+  double sqrt_area = 1;
+  std::shared_ptr<const MeshOperators> operators;
+  std::shared_ptr<const FastMarching> fast_marching;
+  std::shared_ptr<const HeatGeodesicSolver> heat;
+  Eigen::MatrixXd sihks;               // n x d
+  Eigen::VectorXd base_summary;        // the scalar whose maxima are the base points
+  BasePointSet base;                   // candidates, descriptors, pairwise geodesics / sqrt(area)
+  Eigen::MatrixXd base_distances;      // n x m, distance to each base point / sqrt(area)
+  std::vector<int> base_symmetry;      // base point -> its mirror partner (itself on the axis), -1: none
+  // Source only: refinement landmarks and their distance fields / sqrt(area).
+  std::vector<int> landmarks;
+  Eigen::MatrixXd landmark_distances;  // n x L
+  std::map<std::string, double> timings_ms;
+};
+
+ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool with_landmarks,
+                             const CancelToken* cancel = nullptr);
+
+struct CorrespondenceResult {
+  std::vector<int> map;                    // source vertex -> target vertex
+  std::vector<std::pair<int, int>> base_pairs;  // matched base points as (source vertex, target vertex)
+  // Left/right decision: the hypothesis kept, how its orientation score compares with the
+  // intrinsically best alternative.
+  bool mirrored_intrinsic_best = false;    // the intrinsically best match was rejected as mirrored
+  double orientation_score = 0;            // in [-1, 1]: +1 orientation kept everywhere
+  double confidence = 0;                   // in [0, 1]
+  double embedding_residual = 0;
+  std::map<std::string, double> timings_ms;
+};
+
+CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures& target,
+                                const CorrespondenceOptions& options, const CancelToken* cancel = nullptr);
+
+}  // namespace bsc
