@@ -102,7 +102,7 @@ std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen:
   // Sources the candidates could not absorb go round again against the targets with
   // spare capacity, with a wider candidate list each time.
   int k = std::max(1, options.candidates);
-  for (int round = 0; round < 4 && !pending.empty(); ++round, k *= 3) {
+  for (int round = 0; round < std::max(1, options.rounds) && !pending.empty(); ++round, k *= 3) {
     std::vector<int> targets, spare;
     for (int j = 0; j < nt; ++j)
       if (load[j] < capacity) {

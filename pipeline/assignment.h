@@ -14,6 +14,10 @@ struct AssignmentOptions {
   // Candidate targets per source point (and candidate sources per target point).
   int candidates = 8;
   FlowAlgorithm algorithm = FlowAlgorithm::NetworkSimplex;
+  // Flow rounds: sources the candidates could not absorb go round again against the
+  // targets left, with 3x the candidates. After the last round they take their nearest
+  // target (the map is then not one-to-one there, but no vertex is sent far away).
+  int rounds = 1;
 };
 
 struct AssignmentStats {

@@ -4,11 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <random>
 
 #include "geodesics.h"
 #include "gradient.h"
 #include "kdtree.h"
+#include "nonrigid_registration.h"
 #include "operators.h"
+#include "sampling.h"
 #include "sihks.h"
 #include "spectrum.h"
 
@@ -27,22 +30,6 @@ void check(const CancelToken* cancel) {
 // magnitude, which is largest where heat stays longest relative to the shape's own
 // time scale: at protrusions.
 Eigen::VectorXd base_point_summary(const Eigen::MatrixXd& sihks) { return sihks.col(0); }
-
-// Farthest-point samples, starting from `seeds` (kept first).
-std::vector<int> farthest_points(const FastMarching& fmm, int n, const std::vector<int>& seeds, int count) {
-  std::vector<int> picked = seeds;
-  Eigen::VectorXd distance = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  if (picked.empty()) picked.push_back(0);
-  fmm.lower_distance(picked, distance);
-  while (static_cast<int>(picked.size()) < count) {
-    Eigen::Index far = 0;
-    distance.maxCoeff(&far);
-    if (!(distance[far] > 0)) break;
-    picked.push_back(static_cast<int>(far));
-    fmm.lower_distance({static_cast<int>(far)}, distance);
-  }
-  return picked;
-}
 
 // Signed gradient angles of distance-field pairs: the orientation-aware coordinates.
 Eigen::MatrixXd orientation_features(const Mesh& mesh, const Eigen::MatrixXd& distances,
@@ -108,7 +95,7 @@ HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd&
 
 }  // namespace
 
-ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool with_landmarks,
+ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool as_source,
                              const CancelToken* cancel) {
   ShapeFeatures f;
   f.mesh = mesh;
@@ -120,11 +107,12 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   check(cancel);
 
   t = Clock::now();
-  const Spectrum spectrum = laplace_spectrum(*ops, options.spectrum_size);
+  auto spectrum = std::make_shared<Spectrum>(laplace_spectrum(*ops, options.spectrum_size));
+  f.spectrum = spectrum;
   f.timings_ms["spectrum"] = ms_since(t);
   check(cancel);
   t = Clock::now();
-  f.sihks = scale_invariant_hks(spectrum);
+  f.sihks = scale_invariant_hks(*spectrum);
   f.base_summary = base_point_summary(f.sihks);
   f.timings_ms["sihks"] = ms_since(t);
 
@@ -153,12 +141,25 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   f.timings_ms["base points"] = ms_since(t);
   check(cancel);
 
-  if (with_landmarks) {
+  if (options.spectral_refinement) {
     t = Clock::now();
-    f.landmarks = farthest_points(*f.fast_marching, mesh.num_vertices(), f.base.vertices,
-                                  std::max(options.landmarks, m));
-    f.landmark_distances = f.heat->distances(f.landmarks) / f.sqrt_area;
-    f.timings_ms["landmarks"] = ms_since(t);
+    if (as_source) {
+      f.samples = farthest_point_sampling(*f.fast_marching, std::min(options.source_samples, mesh.num_vertices()), -1).samples;
+    } else {
+      // Any spread set does for the target side: a fixed-seed shuffle of the vertices.
+      std::vector<int> all(mesh.num_vertices());
+      std::iota(all.begin(), all.end(), 0);
+      std::mt19937 rng(12345);
+      std::shuffle(all.begin(), all.end(), rng);
+      all.resize(std::min<size_t>(all.size(), options.target_samples));
+      f.samples = std::move(all);
+    }
+    f.timings_ms["samples"] = ms_since(t);
+  }
+  if (as_source && options.register_surfaces) {
+    t = Clock::now();
+    f.graph = std::make_shared<DeformationGraph>(deformation_graph(mesh, *f.fast_marching, options.registration.nodes));
+    f.timings_ms["deformation graph"] = ms_since(t);
   }
   return f;
 }
@@ -246,34 +247,45 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   result.timings_ms["assignment"] = ms_since(t);
   check(cancel);
 
-  // Refinement: more landmarks, carried to the target by the current map.
-  if (options.refinement_rounds > 0 && !source.landmarks.empty()) {
+  // Refinement: deform the source onto the target from this map, then read the final
+  // map off the aligned surfaces (positions and normals), again as a min-cost flow.
+  if (options.register_surfaces && source.graph) {
     t = Clock::now();
-    const KdTree target_points(target.mesh.V);
-    const int L = static_cast<int>(source.landmarks.size());
-    const double patch = options.landmark_patch;
-    for (int round = 0; round < options.refinement_rounds; ++round) {
-      std::vector<int> images(L);
-      for (int l = 0; l < L; ++l) {
-        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-        int count = 0;
-        for (Eigen::Index v = 0; v < source.landmark_distances.rows(); ++v) {
-          if (source.landmark_distances(v, l) > patch) continue;
-          centroid += target.mesh.V.row(result.map[v]).transpose();
-          ++count;
-        }
-        if (count == 0) centroid = target.mesh.V.row(result.map[source.landmarks[l]]).transpose();
-        else centroid /= count;
-        images[l] = target_points.nearest(centroid.data());
+    const int n = source.mesh.num_vertices();
+    Vertices prior(n, 3);
+    Eigen::VectorXd trust = Eigen::VectorXd::Ones(n);
+    for (int i = 0; i < n; ++i) prior.row(i) = target.mesh.V.row(result.map[i]);
+    if (options.spectral_refinement && !source.samples.empty() && !target.samples.empty()) {
+      // ZoomOut on the samples; its map becomes the registration's prior (samples only).
+      const auto zt = Clock::now();
+      Eigen::MatrixXd target_sample_points(target.samples.size(), 3);
+      for (size_t j = 0; j < target.samples.size(); ++j) target_sample_points.row(j) = target.mesh.V.row(target.samples[j]);
+      const KdTree sample_tree(target_sample_points);
+      std::vector<int> sample_map(source.samples.size());
+      for (size_t i = 0; i < source.samples.size(); ++i) {
+        const Eigen::Vector3d p = target.mesh.V.row(result.map[source.samples[i]]).transpose();
+        sample_map[i] = sample_tree.nearest(p.data());
       }
-      const Eigen::MatrixXd Lt = target.heat->distances(images) / target.sqrt_area;
-      check(cancel);
-      result.map = min_cost_assignment(concat(source.landmark_distances, Os, options.orientation_weight),
-                                       concat(Lt, Ot, options.orientation_weight), options.assignment, &stats);
-      result.embedding_residual = stats.mean_cost;
-      check(cancel);
+      sample_map = zoomout(*source.spectrum, *target.spectrum, source.samples, target.samples, sample_map, options.zoomout);
+      trust.setZero();
+      for (size_t i = 0; i < source.samples.size(); ++i) {
+        prior.row(source.samples[i]) = target.mesh.V.row(target.samples[sample_map[i]]);
+        trust[source.samples[i]] = static_cast<double>(n) / source.samples.size();
+      }
+      result.timings_ms["zoomout"] = ms_since(zt);
+      t = Clock::now();
     }
-    result.timings_ms["refinement"] = ms_since(t);
+    const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust, target.sqrt_area,
+                                       options.registration, cancel);
+    result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
+    result.timings_ms["registration"] = ms_since(t);
+    t = Clock::now();
+    const double scale = 1.0 / target.sqrt_area, nw = options.normal_weight;
+    Eigen::MatrixXd Es(source.mesh.num_vertices(), 6), Et(target.mesh.num_vertices(), 6);
+    Es << scale * reg.deformed, nw * vertex_normals(reg.deformed, source.mesh.F);
+    Et << scale * target.mesh.V, nw * vertex_normals(target.mesh.V, target.mesh.F);
+    result.map = min_cost_assignment(Es, Et, options.assignment, &stats);
+    result.timings_ms["final assignment"] = ms_since(t);
   }
   return result;
 }

@@ -13,11 +13,14 @@
 #include "base_point_matching.h"
 #include "base_points.h"
 #include "mesh.h"
+#include "nonrigid_registration.h"
+#include "zoomout.h"
 #include "parallel.h"
 
 namespace bsc {
 
 struct MeshOperators;
+struct Spectrum;
 class FastMarching;
 class HeatGeodesicSolver;
 
@@ -36,11 +39,16 @@ struct CorrespondenceOptions {
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
   double symmetry_max_distortion = 0.05;
-  int landmarks = 24;              // refinement landmarks (source farthest-point samples)
-  int refinement_rounds = 2;
-  // Landmark images are the mapped centroid of the source patch of this radius around
-  // each landmark (relative to sqrt(area)): averaging beats one vertex's noisy image.
-  double landmark_patch = 0.04;
+  // Refinement beyond the paper: deform the source onto the target from the BSC map and
+  // read the final map off the aligned surfaces.
+  bool register_surfaces = true;
+  RegistrationOptions registration;
+  // Spectral refinement (ZoomOut) of the BSC map on samples, before the registration.
+  bool spectral_refinement = false;  // off: measured not to lower the error after registration
+  int source_samples = 2000;       // farthest-point samples of the source
+  int target_samples = 3000;       // spread samples of the target
+  ZoomOutOptions zoomout;
+  double normal_weight = 0.05;     // normals' share of the final embedding (x sqrt(area))
   AssignmentOptions assignment;
 };
 
@@ -57,13 +65,14 @@ struct ShapeFeatures {
   BasePointSet base;                   // candidates, descriptors, pairwise geodesics / sqrt(area)
   Eigen::MatrixXd base_distances;      // n x m, distance to each base point / sqrt(area)
   std::vector<int> base_symmetry;      // base point -> its mirror partner (itself on the axis), -1: none
-  // Source only: refinement landmarks and their distance fields / sqrt(area).
-  std::vector<int> landmarks;
-  Eigen::MatrixXd landmark_distances;  // n x L
+  std::shared_ptr<const DeformationGraph> graph;  // source only: for the registration
+  std::shared_ptr<const Spectrum> spectrum;
+  std::vector<int> samples;            // spread vertex samples (ZoomOut works on them)
   std::map<std::string, double> timings_ms;
 };
 
-ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool with_landmarks,
+// as_source: also build what only the source of a correspondence needs (the deformation graph).
+ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool as_source,
                              const CancelToken* cancel = nullptr);
 
 struct CorrespondenceResult {
@@ -75,6 +84,7 @@ struct CorrespondenceResult {
   double orientation_score = 0;            // in [-1, 1]: +1 orientation kept everywhere
   double confidence = 0;                   // in [0, 1]
   double embedding_residual = 0;
+  double registration_residual = 0;        // mean closest-point distance after registration / sqrt(area)
   std::map<std::string, double> timings_ms;
 };
 

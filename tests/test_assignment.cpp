@@ -61,7 +61,10 @@ TEST(Assignment, FlowIsOneToOneWhereGreedyIsNot) {
     source.row(i) << u(rng), u(rng);
     target.row(i) << u(rng) * 0.5 + (i % 2) * 0.5, u(rng);
   }
-  const auto flow = min_cost_assignment(source, target, {16});
+  AssignmentOptions wide;
+  wide.candidates = 16;
+  wide.rounds = 4;
+  const auto flow = min_cost_assignment(source, target, wide);
   const auto greedy = nearest_assignment(source, target);
   EXPECT_EQ(std::set<int>(flow.begin(), flow.end()).size(), static_cast<size_t>(n));
   EXPECT_LT(std::set<int>(greedy.begin(), greedy.end()).size(), static_cast<size_t>(n));

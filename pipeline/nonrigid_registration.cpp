@@ -1,0 +1,192 @@
+#include "nonrigid_registration.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "geodesics.h"
+#include "kdtree.h"
+#include "procrustes.h"
+#include "sampling.h"
+#include "topology.h"
+
+namespace bsc {
+
+DeformationGraph deformation_graph(const Mesh& mesh, const FastMarching& geodesics, int count) {
+  DeformationGraph g;
+  const auto fps = farthest_point_sampling(geodesics, std::min(count, mesh.num_vertices()), -1);
+  g.nodes = fps.samples;
+  const int N = static_cast<int>(g.nodes.size()), n = mesh.num_vertices();
+  g.neighbors.assign(N, {});
+  const auto E = unique_edges(mesh.F);
+  for (int e = 0; e < E.rows(); ++e) {
+    const int a = fps.nearest[E(e, 0)], b = fps.nearest[E(e, 1)];
+    if (a == b || a < 0 || b < 0) continue;
+    g.neighbors[a].push_back(b);
+    g.neighbors[b].push_back(a);
+  }
+  for (auto& list : g.neighbors) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  // Blend radius: twice the sampling radius, so a vertex feels its cell and the next ones.
+  const double spacing = fps.radius.empty() ? 1.0 : std::max(fps.radius.back(), 1e-12);
+  const double reach2 = 4.0 * spacing * spacing;
+  g.vertex_nodes = Eigen::Matrix<int, Eigen::Dynamic, 4>::Constant(n, 4, -1);
+  g.vertex_weights = Eigen::Matrix<double, Eigen::Dynamic, 4>::Zero(n, 4);
+  for (int i = 0; i < n; ++i) {
+    const int own = fps.nearest[i];
+    if (own < 0) continue;
+    std::vector<std::pair<double, int>> cand;
+    auto consider = [&](int k) {
+      const double d2 = (mesh.V.row(i) - mesh.V.row(g.nodes[k])).squaredNorm();
+      const double w = std::max(0.0, 1.0 - d2 / reach2);
+      if (w > 0 || k == own) cand.emplace_back(-(w * w), k);
+    };
+    consider(own);
+    for (int k : g.neighbors[own]) consider(k);
+    std::sort(cand.begin(), cand.end());
+    double total = 0;
+    for (size_t s = 0; s < cand.size() && s < 4; ++s) total += -cand[s].first;
+    for (size_t s = 0; s < cand.size() && s < 4; ++s) {
+      g.vertex_nodes(i, s) = cand[s].second;
+      g.vertex_weights(i, s) = total > 0 ? -cand[s].first / total : (s == 0 ? 1.0 : 0.0);
+    }
+  }
+  return g;
+}
+
+namespace {
+
+// Weighted point pairs of one node, fitted by Procrustes in the node's frame.
+struct NodeFit {
+  Eigen::Vector3d sa = Eigen::Vector3d::Zero(), sb = Eigen::Vector3d::Zero();
+  double sw = 0;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+  std::vector<double> weights;
+  void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w) {
+    if (!(w > 0)) return;
+    sa += w * a;
+    sb += w * b;
+    sw += w;
+    pairs.emplace_back(a, b);
+    weights.push_back(w);
+  }
+  // x -> R (x - g) + g + t as R and t; false when there is nothing to fit.
+  bool solve(Eigen::Matrix3d& R, Eigen::Vector3d& t) const {
+    if (pairs.size() < 3 || sw <= 0) return false;
+    const Eigen::Vector3d ca = sa / sw, cb = sb / sw;
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (size_t p = 0; p < pairs.size(); ++p) H += weights[p] * (pairs[p].first - ca) * (pairs[p].second - cb).transpose();
+    R = rotation_from_covariance(H);
+    t = cb - R * ca;  // in the node frame: a -> R a + t
+    return true;
+  }
+};
+
+}  // namespace
+
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Mesh& target,
+                                     const Vertices& prior, const Eigen::VectorXd& prior_trust, double sqrt_area,
+                                     const RegistrationOptions& options, const CancelToken* cancel) {
+  const int n = source.num_vertices(), N = static_cast<int>(graph.nodes.size());
+  const auto source_normals = vertex_normals(source.V, source.F);
+  const auto target_normals = vertex_normals(target.V, target.F);
+  const KdTree target_tree(target.V);
+  std::vector<Eigen::Matrix3d> R(N, Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Vector3d> t(N, Eigen::Vector3d::Zero());  // node k moves g_k to g_k + t_k
+  std::vector<Eigen::Vector3d> g(N);
+  for (int k = 0; k < N; ++k) g[k] = source.V.row(graph.nodes[k]).transpose();
+
+  RegistrationResult result;
+  Vertices x(n, 3);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> normals(n, 3);
+  auto deform = [&] {
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero(), nrm = Eigen::Vector3d::Zero();
+      const Eigen::Vector3d v = source.V.row(i).transpose();
+      for (int s = 0; s < 4; ++s) {
+        const int k = graph.vertex_nodes(i, s);
+        if (k < 0) continue;
+        const double w = graph.vertex_weights(i, s);
+        p += w * (R[k] * (v - g[k]) + g[k] + t[k]);
+        nrm += w * (R[k] * source_normals.row(i).transpose());
+      }
+      x.row(i) = p.transpose();
+      const double len = nrm.norm();
+      normals.row(i) = len > 0 ? Eigen::RowVector3d(nrm.transpose() / len) : source_normals.row(i);
+    }
+  };
+  // One fit of every node to weighted targets per vertex, tied to its neighbours.
+  auto fit = [&](const std::vector<std::pair<const Vertices*, const Eigen::VectorXd*>>& sets) {
+    std::vector<NodeFit> fits(N);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d v = source.V.row(i).transpose();
+      for (int s = 0; s < 4; ++s) {
+        const int k = graph.vertex_nodes(i, s);
+        if (k < 0) continue;
+        const double wv = graph.vertex_weights(i, s);
+        for (const auto& [points, weights] : sets)
+          fits[k].add(v - g[k], points->row(i).transpose() - g[k], wv * (*weights)[i]);
+      }
+    }
+    std::vector<Eigen::Matrix3d> R2 = R;
+    std::vector<Eigen::Vector3d> t2 = t;
+    for (int k = 0; k < N; ++k) {
+      // Each neighbour l predicts where g_l goes under node k's motion: g_l + t_l.
+      const double share = graph.neighbors[k].empty() ? 0.0 : options.smoothness * fits[k].sw / graph.neighbors[k].size();
+      for (int l : graph.neighbors[k]) fits[k].add(g[l] - g[k], g[l] + t[l] - g[k], share);
+      Eigen::Matrix3d Rk;
+      Eigen::Vector3d tk;
+      if (!fits[k].solve(Rk, tk)) continue;
+      R2[k] = Rk;
+      t2[k] = tk;  // a -> Rk a + tk in the node frame, so g_k moves by tk
+    }
+    R = std::move(R2);
+    t = std::move(t2);
+  };
+
+  // Start from the initial map's images.
+  for (int pass = 0; pass < 3; ++pass) fit({{&prior, &prior_trust}});  // passes let the neighbour ties settle
+
+  const double max_d = options.max_pair_distance * sqrt_area;
+  Vertices closest(n, 3);
+  Eigen::VectorXd closest_weight(n), prior_weight(n);
+  std::vector<int> idx;
+  std::vector<double> d2;
+  for (int it = 0; it < options.iterations; ++it) {
+    if (cancel) cancel->throw_if_cancelled();
+    deform();
+    double residual = 0;
+    int paired = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d xi = x.row(i).transpose();
+      target_tree.nearest(xi.data(), 4, idx, d2);
+      closest_weight[i] = 0;
+      for (size_t c = 0; c < idx.size(); ++c) {
+        const int j = idx[c];
+        const Eigen::Vector3d nj = target_normals.row(j).transpose();
+        if (nj.dot(normals.row(i).transpose()) < options.min_normal_dot) continue;
+        // Point-to-plane: x projected on the target's tangent plane at j.
+        const Eigen::Vector3d yj = target.V.row(j).transpose();
+        const Eigen::Vector3d y = xi - nj * nj.dot(xi - yj);
+        const double d = (y - xi).norm();
+        if (std::sqrt(d2[c]) > max_d) break;
+        closest.row(i) = y.transpose();
+        closest_weight[i] = 1.0;
+        residual += d;
+        ++paired;
+        break;
+      }
+    }
+    result.residual.push_back(paired ? residual / paired / sqrt_area : 0.0);
+    const double pw = options.prior_weight * std::pow(0.5, it / std::max(options.prior_half_life, 1e-9));
+    prior_weight = pw * prior_trust;
+    fit({{&closest, &closest_weight}, {&prior, &prior_weight}});
+  }
+  deform();
+  result.deformed = x;
+  return result;
+}
+
+}  // namespace bsc

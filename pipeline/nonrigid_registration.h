@@ -1,0 +1,57 @@
+#pragma once
+// Non-rigid registration of the source surface onto a target, from an initial dense map
+// (beyond the paper). Distances to a handful of base points leave the position around a
+// limb's circumference ambiguous; deforming the source onto the target and reading the
+// map off the aligned surfaces resolves it with the shape itself.
+//
+// Deformation graph (Sumner et al. 2007 style): nodes are farthest-point samples of the
+// source, each with a rigid transform; a vertex moves with the blend of its nearby
+// nodes. Each iteration pairs every deformed vertex with its closest compatible target
+// point (plus, early on, its image under the initial map), fits every node's rotation
+// and translation to its vertices' pairs by Procrustes, tied to its neighbours' motion.
+#include <vector>
+
+#include "mesh.h"
+#include "parallel.h"
+
+namespace bsc {
+
+class FastMarching;
+
+struct RegistrationOptions {
+  int nodes = 160;                 // graph nodes (farthest-point samples of the source)
+  int iterations = 20;
+  // Closest-point pairs farther apart than this (x sqrt(area)) or with normals less
+  // aligned than `min_normal_dot` are ignored.
+  double max_pair_distance = 0.08;
+  double min_normal_dot = 0.5;
+  // Weight of the initial map's pairs relative to closest-point pairs: starts at
+  // `prior_weight` and halves every `prior_half_life` iterations.
+  double prior_weight = 1.0;
+  double prior_half_life = 3.0;
+  // Weight of each neighbouring node's motion in a node's fit, relative to the node's
+  // total vertex weight.
+  double smoothness = 0.3;
+};
+
+struct DeformationGraph {
+  std::vector<int> nodes;             // source vertices
+  std::vector<std::vector<int>> neighbors;  // node adjacency (touching geodesic Voronoi cells)
+  Eigen::Matrix<int, Eigen::Dynamic, 4> vertex_nodes;    // per vertex: up to 4 nodes (-1 unused)
+  Eigen::Matrix<double, Eigen::Dynamic, 4> vertex_weights;
+};
+
+DeformationGraph deformation_graph(const Mesh& mesh, const FastMarching& geodesics, int nodes);
+
+struct RegistrationResult {
+  Vertices deformed;                  // source vertices moved onto the target
+  std::vector<double> residual;       // mean closest-point distance per iteration (x sqrt(area))
+};
+
+// prior_points: where each source vertex should go according to an initial map, trusted
+// with prior_weights (0: no prior for that vertex).
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Mesh& target,
+                                     const Vertices& prior_points, const Eigen::VectorXd& prior_weights, double sqrt_area,
+                                     const RegistrationOptions& options = {}, const CancelToken* cancel = nullptr);
+
+}  // namespace bsc
