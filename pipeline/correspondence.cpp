@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "geodesics.h"
@@ -171,20 +173,29 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   auto hypotheses = match_base_points(source.base, target.base, options.matching);
   if (hypotheses.empty()) throw std::runtime_error("no consistent base-point matching");
   if (static_cast<int>(hypotheses.size()) > options.hypotheses) hypotheses.resize(options.hypotheses);
-  // Intrinsic scores cannot tell left from right: add each hypothesis composed with the
-  // source's own left/right symmetry, so the orientation test below sees both.
+  // Intrinsic scores cannot tell left from right, and not only as a whole: each pair of
+  // symmetric base points (hands, feet) can swap on its own at almost no intrinsic cost.
+  // Add every hypothesis with every combination of its symmetric pairs swapped, so the
+  // orientation test below sees them all.
   if (!source.base_symmetry.empty()) {
+    std::vector<std::pair<int, int>> swaps;  // symmetric pairs (a < partner)
+    for (int a = 0; a < static_cast<int>(source.base_symmetry.size()); ++a)
+      if (source.base_symmetry[a] > a) swaps.emplace_back(a, source.base_symmetry[a]);
     const size_t count = hypotheses.size();
+    const int combinations = 1 << std::min<size_t>(swaps.size(), 4);
     for (size_t h = 0; h < count; ++h) {
-      BasePointMatch mirrored = hypotheses[h];
-      mirrored.pairs.clear();
-      for (const auto& [a, b] : hypotheses[h].pairs)
-        if (source.base_symmetry[a] >= 0) mirrored.pairs.emplace_back(source.base_symmetry[a], b);
-      std::sort(mirrored.pairs.begin(), mirrored.pairs.end());
-      if (static_cast<int>(mirrored.pairs.size()) < options.matching.min_matches) continue;
-      bool known = false;
-      for (const auto& other : hypotheses) known = known || other.pairs == mirrored.pairs;
-      if (!known) hypotheses.push_back(std::move(mirrored));
+      for (int mask = 1; mask < combinations; ++mask) {
+        std::vector<int> relabel(source.base_symmetry.size());
+        std::iota(relabel.begin(), relabel.end(), 0);
+        for (size_t p = 0; p < swaps.size() && p < 4; ++p)
+          if (mask & (1 << p)) std::swap(relabel[swaps[p].first], relabel[swaps[p].second]);
+        BasePointMatch variant = hypotheses[h];
+        for (auto& pair : variant.pairs) pair.first = relabel[pair.first];
+        std::sort(variant.pairs.begin(), variant.pairs.end());
+        bool known = false;
+        for (const auto& other : hypotheses) known = known || other.pairs == variant.pairs;
+        if (!known) hypotheses.push_back(std::move(variant));
+      }
     }
   }
   result.timings_ms["match base points"] = ms_since(t);
@@ -210,26 +221,40 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     const Eigen::MatrixXd Os = orientation_features(source.mesh, Ds, c.pairs);
     const Eigen::MatrixXd Ot = orientation_features(target.mesh, Dt, c.pairs);
     c.test = test_hypothesis(Ds, Dt, Os, Ot, rows);
+    if (std::getenv("BSC_DEBUG_HYPOTHESES")) {
+      std::fprintf(stderr, "hypothesis:");
+      for (size_t k = 0; k < c.s_cols.size(); ++k) std::fprintf(stderr, " %d->%d", source.base.vertices[c.s_cols[k]], target.base.vertices[c.t_cols[k]]);
+      std::fprintf(stderr, "  orientation %.3f residual %.4f\n", c.test.orientation, c.test.residual);
+    }
     candidates.push_back(std::move(c));
     check(cancel);
   }
-  // The first (intrinsically best) hypothesis whose map clearly keeps orientation; if
-  // none does, the one that keeps it most.
+  // Among hypotheses whose map keeps orientation, the one with the most consistent
+  // distance embedding: the full mirror fits the distances as well but reverses
+  // orientation; a partial swap (one pair of limbs exchanged) may keep orientation on
+  // part of the body but fits the distances clearly worse. With no hypothesis keeping
+  // orientation, the best fit (and a low confidence).
   int chosen = -1;
-  for (size_t i = 0; i < candidates.size() && chosen < 0; ++i)
-    if (candidates[i].test.orientation >= options.min_orientation) chosen = static_cast<int>(i);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (candidates[i].test.orientation <= options.min_orientation) continue;
+    if (chosen < 0 || candidates[i].test.residual < candidates[chosen].test.residual) chosen = static_cast<int>(i);
+  }
   if (chosen < 0) {
     chosen = 0;
     for (size_t i = 1; i < candidates.size(); ++i)
-      if (candidates[i].test.orientation > candidates[chosen].test.orientation) chosen = static_cast<int>(i);
+      if (candidates[i].test.residual < candidates[chosen].test.residual) chosen = static_cast<int>(i);
   }
   const Candidate& c = candidates[chosen];
   result.mirrored_intrinsic_best = chosen != 0;
   result.orientation_score = c.test.orientation;
-  double rival = -1;
+  // Confidence: how clearly the chosen map's orientation beats its rivals that fit the
+  // distances about as well (its mirror above all).
+  double rival = c.test.orientation;
   for (size_t i = 0; i < candidates.size(); ++i)
-    if (static_cast<int>(i) != chosen) rival = std::max(rival, candidates[i].test.orientation);
-  result.confidence = std::clamp(0.5 * (c.test.orientation - std::min(rival, c.test.orientation)), 0.0, 1.0);
+    if (static_cast<int>(i) != chosen && candidates[i].test.residual <= 1.25 * c.test.residual)
+      rival = std::min(rival, candidates[i].test.orientation);
+  const double spread = std::abs(c.test.orientation) + std::abs(rival);
+  result.confidence = rival < c.test.orientation && spread > 0 ? (c.test.orientation - rival) / spread : 0.0;
   for (size_t k = 0; k < c.s_cols.size(); ++k)
     result.base_pairs.emplace_back(source.base.vertices[c.s_cols[k]], target.base.vertices[c.t_cols[k]]);
   result.timings_ms["symmetry"] = ms_since(t);

@@ -34,8 +34,8 @@ struct CorrespondenceOptions {
   double orientation_weight = 0.08;
   int orientation_pairs = 10;      // base-point pairs whose signed gradient angle is used
   int hypotheses = 4;              // intrinsic matchings tested for orientation (plus their mirrors)
-  // A hypothesis is accepted as orientation-preserving from this correlation on.
-  double min_orientation = 0.3;
+  // A hypothesis counts as orientation-preserving above this correlation.
+  double min_orientation = 0.0;
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
   double symmetry_max_distortion = 0.05;
