@@ -14,8 +14,10 @@ struct BasePointOptions {
   // Suppression radius, relative to sqrt(surface area): no two base points closer.
   double radius = 0.25;
   int max_points = 8;
-  // A maximum must reach this fraction of the range of the summary above its median.
-  double min_prominence = 0.2;
+  // A maximum must reach this fraction of the range of the summary above its median:
+  // only strong protrusions, whose counterparts exist in every pose (weaker bumps such
+  // as a bent knee come and go with the pose and mislead the matching).
+  double min_prominence = 0.5;
 };
 
 // Greedy non-maximum suppression: the highest vertex, then the highest outside its

@@ -34,12 +34,20 @@ void check(const CancelToken* cancel) {
 Eigen::VectorXd base_point_summary(const Eigen::MatrixXd& sihks) { return sihks.col(0); }
 
 // Signed gradient angles of distance-field pairs: the orientation-aware coordinates.
-Eigen::MatrixXd orientation_features(const Mesh& mesh, const Eigen::MatrixXd& distances,
-                                     const std::vector<std::pair<int, int>>& pairs) {
+// `gradients[c]` are the face gradients of distance column c; pairs index columns of `cols`.
+Eigen::MatrixXd orientation_features(const Mesh& mesh, const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& gradients,
+                                     const std::vector<int>& cols, const std::vector<std::pair<int, int>>& pairs) {
   Eigen::MatrixXd out(mesh.V.rows(), pairs.size());
   for (size_t p = 0; p < pairs.size(); ++p)
-    out.col(p) = signed_gradient_angle(mesh.V, mesh.F, distances.col(pairs[p].first), distances.col(pairs[p].second));
+    out.col(p) = signed_gradient_angle_of_gradients(mesh.V, mesh.F, gradients[cols[pairs[p].first]],
+                                                    gradients[cols[pairs[p].second]]);
   return out;
+}
+
+std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> distance_gradients(const Mesh& mesh, const Eigen::MatrixXd& distances) {
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> g(distances.cols());
+  for (Eigen::Index c = 0; c < distances.cols(); ++c) g[c] = face_gradients(mesh.V, mesh.F, distances.col(c));
+  return g;
 }
 
 std::vector<std::pair<int, int>> feature_pairs(int k, int max_pairs) {
@@ -75,22 +83,27 @@ struct HypothesisTest {
   double orientation = 0;   // correlation of signed features through that map, in [-1, 1]
 };
 
+// Quick map of the sample rows by nearest neighbour in the distance embedding alone
+// (intrinsic, so it follows the hypothesis's labelling, mirror or not), its residual per
+// coordinate (comparable between hypotheses with different numbers of matched points)
+// and the correlation of the orientation features through it: positive when the map
+// keeps orientation, negative for a mirror.
 HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd& Dt, const Eigen::MatrixXd& Os,
                                const Eigen::MatrixXd& Ot, const std::vector<int>& rows) {
   const KdTree tree(Dt);
   HypothesisTest t;
-  double agree = 0, magnitude = 0;
+  double agree = 0, magnitude = 0, squared = 0;
   Eigen::VectorXd q(Ds.cols());
   for (int i : rows) {
     q = Ds.row(i).transpose();
     const int j = tree.nearest(q.data());
-    t.residual += (Ds.row(i) - Dt.row(j)).norm();
+    squared += (Ds.row(i) - Dt.row(j)).squaredNorm();
     for (Eigen::Index p = 0; p < Os.cols(); ++p) {
       agree += Os(i, p) * Ot(j, p);
       magnitude += std::abs(Os(i, p) * Ot(j, p));
     }
   }
-  t.residual /= std::max<size_t>(1, rows.size());
+  t.residual = std::sqrt(squared / std::max<size_t>(1, rows.size()) / std::max<Eigen::Index>(1, Ds.cols()));
   t.orientation = magnitude > 0 ? agree / magnitude : 0.0;
   return t;
 }
@@ -203,6 +216,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   // Test each intrinsic hypothesis for orientation through its own quick map.
   t = Clock::now();
   const auto rows = sample_rows(source.mesh.num_vertices(), 1500);
+  const auto source_gradients = distance_gradients(source.mesh, source.base_distances);
+  const auto target_gradients = distance_gradients(target.mesh, target.base_distances);
   struct Candidate {
     std::vector<int> s_cols, t_cols;
     std::vector<std::pair<int, int>> pairs;
@@ -218,8 +233,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     c.pairs = feature_pairs(static_cast<int>(c.s_cols.size()), options.orientation_pairs);
     const Eigen::MatrixXd Ds = columns(source.base_distances, c.s_cols);
     const Eigen::MatrixXd Dt = columns(target.base_distances, c.t_cols);
-    const Eigen::MatrixXd Os = orientation_features(source.mesh, Ds, c.pairs);
-    const Eigen::MatrixXd Ot = orientation_features(target.mesh, Dt, c.pairs);
+    const Eigen::MatrixXd Os = orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
+    const Eigen::MatrixXd Ot = orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
     c.test = test_hypothesis(Ds, Dt, Os, Ot, rows);
     if (std::getenv("BSC_DEBUG_HYPOTHESES")) {
       std::fprintf(stderr, "hypothesis:");
@@ -263,8 +278,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   t = Clock::now();
   const Eigen::MatrixXd Ds = columns(source.base_distances, c.s_cols);
   const Eigen::MatrixXd Dt = columns(target.base_distances, c.t_cols);
-  const Eigen::MatrixXd Os = orientation_features(source.mesh, Ds, c.pairs);
-  const Eigen::MatrixXd Ot = orientation_features(target.mesh, Dt, c.pairs);
+  const Eigen::MatrixXd Os = orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
+  const Eigen::MatrixXd Ot = orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
   AssignmentStats stats;
   result.map = min_cost_assignment(concat(Ds, Os, options.orientation_weight),
                                    concat(Dt, Ot, options.orientation_weight), options.assignment, &stats);

@@ -40,7 +40,12 @@ Eigen::Matrix<double, Eigen::Dynamic, 3> vertex_gradients(const Vertices& V, con
 
 Eigen::VectorXd signed_gradient_angle(const Vertices& V, const Faces& F, const Eigen::VectorXd& u,
                                       const Eigen::VectorXd& v) {
-  const auto gu = face_gradients(V, F, u), gv = face_gradients(V, F, v);
+  return signed_gradient_angle_of_gradients(V, F, face_gradients(V, F, u), face_gradients(V, F, v));
+}
+
+Eigen::VectorXd signed_gradient_angle_of_gradients(const Vertices& V, const Faces& F,
+                                                   const Eigen::Matrix<double, Eigen::Dynamic, 3>& gu,
+                                                   const Eigen::Matrix<double, Eigen::Dynamic, 3>& gv) {
   // Per face, then averaged at vertices: the face normal is exact there.
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(V.rows()), weight = Eigen::VectorXd::Zero(V.rows());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {

@@ -16,5 +16,9 @@ Eigen::Matrix<double, Eigen::Dynamic, 3> vertex_gradients(const Vertices& V, con
 // a map tell a person's left from right, which distances alone cannot.
 Eigen::VectorXd signed_gradient_angle(const Vertices& V, const Faces& F, const Eigen::VectorXd& u,
                                       const Eigen::VectorXd& v);
+// The same from precomputed face gradients (face_gradients) of u and v.
+Eigen::VectorXd signed_gradient_angle_of_gradients(const Vertices& V, const Faces& F,
+                                                   const Eigen::Matrix<double, Eigen::Dynamic, 3>& gu,
+                                                   const Eigen::Matrix<double, Eigen::Dynamic, 3>& gv);
 
 }  // namespace bsc
