@@ -8,9 +8,16 @@
 
 namespace bsc {
 
+enum class CholeskyMethod {
+  Default,     // CHOLMOD supernodal when available (best for large systems), else Eigen LDLT
+  Simplicial,  // Eigen's SimplicialLLT: no BLAS, faster below ~50k unknowns on a very
+               // sparse system (measured 20 ms vs 35 ms for CHOLMOD at 10k, 2-ring pattern)
+};
+
 class SparseCholesky {
  public:
   SparseCholesky();
+  explicit SparseCholesky(CholeskyMethod method);
   ~SparseCholesky();
   SparseCholesky(SparseCholesky&&) noexcept;
   SparseCholesky& operator=(SparseCholesky&&) noexcept;
@@ -28,7 +35,7 @@ class SparseCholesky {
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
 
-  // Which backend is in use: "cholmod" or "eigen-ldlt".
+  // Which backend is in use: "cholmod", "eigen-ldlt" or "eigen-llt".
   const char* backend() const;
 
  private:
