@@ -89,46 +89,51 @@ HumanLayout find_human_layout(SkeletonGraph& g, const Vertices& original) {
                                 : std::to_string(ends.size()) + " extremities found (a person has 5)";
     return h;
   }
-  std::vector<std::vector<double>> dist;
-  for (int e : ends) dist.push_back(tree_distances(g, e));
-
-  // Head: smallest summed tree distance to the other ends.
-  int head_i = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 5; ++i) {
-    double s = 0;
-    for (int j = 0; j < 5; ++j) s += dist[i][ends[j]];
-    if (s < best) best = s, head_i = i;
+  // Each end's limb: the chain from the end to the first branch node (its attachment).
+  std::vector<int> attach(5, -1);
+  std::vector<double> limb(5, 0.0);
+  for (int i = 0; i < 5; ++i)
+    for (const auto& ch : g.chains)
+      if (ch.a == ends[i] || ch.b == ends[i]) {
+        attach[i] = ch.a == ends[i] ? ch.b : ch.a;
+        limb[i] = ch.line.length();
+      }
+  // Legs: the two ends on one branch node with the longest limbs together (the legs
+  // share the pelvis; the head and arms share the chest, and legs outreach arms).
+  int leg_a = -1, leg_b = -1;
+  double best_pair = -1;
+  for (int i = 0; i < 5; ++i)
+    for (int j = i + 1; j < 5; ++j)
+      if (attach[i] == attach[j] && limb[i] + limb[j] > best_pair) best_pair = limb[i] + limb[j], leg_a = i, leg_b = j;
+  if (leg_a < 0) {  // no two ends share a node: take the two longest limbs
+    std::vector<int> by_length = {0, 1, 2, 3, 4};
+    std::sort(by_length.begin(), by_length.end(), [&](int a, int b) { return limb[a] > limb[b]; });
+    leg_a = by_length[0], leg_b = by_length[1];
+    h.notes.push_back("the legs do not meet at one node; took the two longest limbs");
+  }
+  const int feet[2] = {ends[leg_a], ends[leg_b]};
+  std::vector<int> rest;
+  for (int i = 0; i < 5; ++i)
+    if (i != leg_a && i != leg_b) rest.push_back(i);
+  const int pelvis0 = tree_median(g, feet[0], feet[1], ends[rest[0]]);
+  // Head among the other three: the arms are a symmetric pair (equal limbs), the head
+  // continues the trunk's direction (pelvis -> where the end attaches).
+  int head_i = rest[0];
+  double best_score = std::numeric_limits<double>::infinity();
+  for (int x = 0; x < 3; ++x) {
+    const int a = rest[(x + 1) % 3], b = rest[(x + 2) % 3];
+    const double asym = std::abs(limb[a] - limb[b]) / std::max({limb[a], limb[b], 1e-12});
+    const Eigen::Vector3d trunk = pos(g, attach[rest[x]]) - pos(g, pelvis0);
+    const Eigen::Vector3d out = pos(g, ends[rest[x]]) - pos(g, attach[rest[x]]);
+    const double align = trunk.norm() > 0 && out.norm() > 0 ? trunk.normalized().dot(out.normalized()) : 0.0;
+    const double score = asym - 0.5 * align;
+    if (score < best_score) best_score = score, head_i = rest[x];
   }
   h.head = ends[head_i];
-  // For every other end: how far from the head its path joins another end's path to the
-  // head (its attachment). Legs attach at the pelvis, arms higher up at the chest.
-  std::vector<int> others;
-  for (int i = 0; i < 5; ++i)
-    if (i != head_i) others.push_back(i);
-  std::vector<double> attach(4, 0.0), limb(4, 0.0);
-  for (int a = 0; a < 4; ++a) {
-    // The attachment is the closest-to-the-end median with the head and any other end.
-    double far = std::numeric_limits<double>::infinity();
-    for (int b = 0; b < 4; ++b) {
-      if (b == a) continue;
-      const int m = tree_median(g, ends[others[a]], ends[others[b]], h.head);
-      far = std::min(far, dist[others[a]][m]);
-    }
-    limb[a] = far;                                      // end to its attachment
-    attach[a] = dist[head_i][ends[others[a]]] - far;    // head to the attachment
-  }
-  std::vector<int> order = {0, 1, 2, 3};
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return attach[a] > attach[b]; });
-  double reach = 0;
-  for (int a = 0; a < 4; ++a) reach = std::max(reach, dist[head_i][ends[others[a]]]);
-  if (attach[order[1]] - attach[order[2]] <= 0.05 * reach) {
-    // Arms and legs leave the trunk at about the same place: legs are the longer limbs.
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return limb[a] > limb[b]; });
-    h.notes.push_back("arms and legs leave the trunk at the same place; legs told apart by length");
-  }
-  const int feet[2] = {ends[others[order[0]]], ends[others[order[1]]]};
-  const int hands[2] = {ends[others[order[2]]], ends[others[order[3]]]};
+  int hands[2], found = 0;
+  for (int i : rest)
+    if (i != head_i) hands[found++] = ends[i];
+
 
   // Centre the trunk junctions (see the header): pelvis first, then the chest.
   auto centre = [&](int a, int b) {
@@ -140,6 +145,7 @@ HumanLayout find_human_layout(SkeletonGraph& g, const Vertices& original) {
     g.decompose();
     return middle;
   };
+  h.pelvis = centre(feet[0], feet[1]);
   h.chest = centre(hands[0], hands[1]);
   for (int k = 0; k < 2; ++k) h.arm_attach[k] = tree_median(g, hands[k], h.pelvis, h.head);
   if (h.arm_attach[0] != h.chest || h.arm_attach[1] != h.chest || h.pelvis == h.chest ||
@@ -154,16 +160,50 @@ HumanLayout find_human_layout(SkeletonGraph& g, const Vertices& original) {
     h.problem = "the head and the pelvis coincide";
     return h;
   }
-  // Forward from the feet: the last fifth of each leg (ankle to toes) points forward.
-  Eigen::Vector3d toes = Eigen::Vector3d::Zero();
-  double toe_length = 0;
+  // Forward from the legs. The foot sticks out forward from the shin's axis (the heel
+  // hardly backward): the centroid of the surface owned by the leg's last quarter lies
+  // in front of the line through the shin (the leg path between 55% and 75%). A bent knee
+  // sticks out forward from the hip-to-ankle chord (a hinge that bends one way only). A
+  // straight leg gives no knee vector, so the sum weighs whatever the pose shows.
+  // (The path's end node itself is no guide: it sits at the centre of the foot it owns.)
+  Eigen::Vector3d legs_forward = Eigen::Vector3d::Zero();
+  double cue_length = 0;
   for (int k = 0; k < 2; ++k) {
     const auto leg = tree_path(g, h.pelvis, feet[k]);
-    const Eigen::Vector3d d = flatten(pos(g, feet[k]) - along(g, leg, 0.8), h.up);
-    toes += d;
-    toe_length += d.norm();
+    Polyline line;
+    for (int n : leg) line.points.push_back(pos(g, n));
+    line.update();
+    const double L = line.length();
+    std::vector<char> distal(g.adjacency.size(), 0);
+    for (size_t q = 0; q < leg.size(); ++q)
+      if (line.arclength[q] >= 0.75 * L) distal[leg[q]] = 1;
+    Eigen::Vector3d foot = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (Eigen::Index v = 0; v < original.rows(); ++v) {
+      const int n = g.vertex_node[v];
+      if (n >= 0 && n < static_cast<int>(distal.size()) && distal[n]) foot += original.row(v).transpose(), ++count;
+    }
+    const Eigen::Vector3d s0 = line.at(0.55 * L), s1 = line.at(0.75 * L);
+    Eigen::Vector3d toes = Eigen::Vector3d::Zero();
+    if (count > 0 && (s1 - s0).norm() > 0) {
+      foot /= count;
+      const Eigen::Vector3d axis = (s1 - s0).normalized();
+      toes = flatten(foot - s0 - (foot - s0).dot(axis) * axis, h.up);
+    }
+    const Eigen::Vector3d a = line.at(0.15 * L), b = line.at(0.75 * L);
+    Eigen::Vector3d knee = Eigen::Vector3d::Zero();
+    for (double f = 0.25; f < 0.66; f += 0.02) {
+      const Eigen::Vector3d p = line.at(f * L);
+      double t = 0;
+      point_segment_distance(p, a, b, &t);
+      const Eigen::Vector3d off = p - (a + t * (b - a));
+      if (off.norm() > knee.norm()) knee = off;
+    }
+    knee = flatten(knee, h.up);
+    legs_forward += toes + knee;
+    cue_length += toes.norm() + knee.norm();
   }
-  const double feet_agreement = toe_length > 0 ? toes.norm() / toe_length : 0.0;
+  const double feet_agreement = cue_length > 0 ? legs_forward.norm() / cue_length : 0.0;
   // Forward from the face: of the head's surface (above the middle of the neck path),
   // the point farthest from the neck-to-head axis is the nose (or the chin).
   Eigen::Vector3d face = Eigen::Vector3d::Zero();
@@ -190,19 +230,19 @@ HumanLayout find_human_layout(SkeletonGraph& g, const Vertices& original) {
     face = flatten(face, h.up);
   }
   Eigen::Vector3d forward;
-  if (feet_agreement > 0.3 && toes.norm() > 0) {
-    forward = toes.normalized();
+  if (feet_agreement > 0.3 && legs_forward.norm() > 0) {
+    forward = legs_forward.normalized();
     if (face.norm() > 0) {
-      if (face.normalized().dot(forward) > 0) h.notes.push_back("front from the feet, confirmed by the face");
-      else h.notes.push_back("front from the feet; the face points elsewhere (hair, hat or a turned head?)");
+      if (face.normalized().dot(forward) > 0) h.notes.push_back("front from the feet and knees, confirmed by the face");
+      else h.notes.push_back("front from the feet and knees; the face points elsewhere (hair, hat or a turned head?)");
     } else {
-      h.notes.push_back("front from the feet");
+      h.notes.push_back("front from the feet and knees");
     }
   } else if (face.norm() > 0) {
     forward = face.normalized();
-    h.notes.push_back("front from the face (the feet do not agree on a direction)");
+    h.notes.push_back("front from the face (feet and knees do not agree on a direction)");
   } else {
-    h.problem = "no front direction (neither the feet nor the face give one)";
+    h.problem = "no front direction (neither the legs nor the face give one)";
     return h;
   }
   h.forward = forward;

@@ -18,8 +18,8 @@ struct HumanLayout {
   int pelvis = -1;                // where the legs meet (root of the joint skeleton)
   int chest = -1;                 // where the neck leaves the spine
   int arm_attach[2] = {-1, -1};   // node where each arm leaves the spine
-  // Body frame: up = pelvis to head; forward from the feet (toes point forward), checked
-  // against the face; left = up x forward (right-handed: x left, y up, z forward is the
+  // Body frame: up = pelvis to head; forward from the legs (toes point forward, bent knees
+  // stick out forward), checked against the face; left = up x forward (right-handed: x left, y up, z forward is the
   // frame of a person facing +z with y up, whose left hand is at +x).
   Eigen::Vector3d up = Eigen::Vector3d::UnitY();
   Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();
@@ -32,10 +32,10 @@ std::vector<double> tree_distances(const SkeletonGraph& graph, int source);
 // Nodes on the tree path from a to b, a first.
 std::vector<int> tree_path(const SkeletonGraph& graph, int a, int b);
 
-// Needs exactly five ends. Intrinsic rules first (tree distances are pose-invariant):
-// the head is the end with the smallest summed distance to the other ends (it hangs off
-// the chest, between the arms); the feet are the two ends whose paths reach the head's
-// path farthest from the head (the legs join at the pelvis, below the arms).
+// Needs exactly five ends. The legs are the two ends that leave one branch node with the
+// longest limbs together (the legs share the pelvis, head and arms share the chest, and
+// legs outreach arms). Of the other three, the arms are the symmetric pair (equal
+// limb lengths) and the head the one continuing the trunk's direction from the pelvis.
 // Then the trunk junctions are centred, which changes the graph: surgery often leaves
 // the leg or arm junction off to one side (at one hip, at one shoulder), but the legs have
 // equal length, and so do the arms, so the middle (by arclength) of the foot-to-foot path
