@@ -278,6 +278,7 @@ SkeletonGraph build_skeleton_graph(const CurveSkeleton& curve, const Vertices& o
     for (size_t c = 0; c < g.chains.size(); ++c) {
       const auto& ch = g.chains[c];
       if (ch.a == ch.b || g.degree(ch.a) < 3 || g.degree(ch.b) < 3) continue;
+      if (g.degree(ch.a) + g.degree(ch.b) - 2 > options.max_merged_degree) continue;
       const double r = std::max(g.radius[ch.a], g.radius[ch.b]);
       if (!(r > 0)) continue;
       const double ratio = ch.line.length() / r;

@@ -17,7 +17,11 @@ struct SkeletonGraphOptions {
   double prune_ratio = 1.5;
   // Two branch nodes joined by a chain shorter than merge_ratio * (the larger of their
   // local radii) are one junction split by the surgery (the torso often gives two).
-  double merge_ratio = 1.0;
+  double merge_ratio = 2.0;
+  // Merging never makes a node with more branches than this: surgery splits a 4-way
+  // junction into two 3-way ones, while a 5-way one is more likely two real junctions
+  // (a person's pelvis and chest, close together when the trunk is short or bent).
+  int max_merged_degree = 4;
 };
 
 struct SkeletonChain {

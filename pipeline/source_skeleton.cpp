@@ -59,7 +59,9 @@ SourceSkeleton fit_given_skeleton(const Mesh& mesh, const Skeleton& given, const
   if (cancel) cancel->throw_if_cancelled();
   const auto t = Clock::now();
   const auto coords = nearest_visible_bones(mesh, given, options.threads);
-  VertexGroups groups = groups_from_bone_coordinates(given, mesh.V, coords, options.joints.groups);
+  VertexGroupOptions group_options = options.joints.groups;
+  group_options.end_caps = false;
+  VertexGroups groups = groups_from_bone_coordinates(given, mesh.V, coords, group_options);
   out.timings_ms["groups"] = ms_since(t);
   out.vertex_joint = std::move(groups.vertex_joint);
   out.joint_groups = std::move(groups.joint_groups);

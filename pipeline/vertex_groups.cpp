@@ -29,8 +29,9 @@ VertexGroups groups_from_bone_coordinates(const Skeleton& skeleton, const Vertic
     const int parent = skeleton.joints[c.joint].parent;
     const double length = (skeleton.joints[c.joint].position - skeleton.joints[parent].position).norm();
     g.vertex_joint[v] = c.t < 0.5 ? parent : c.joint;
-    near[parent].push_back({c.t * length, v});
-    near[c.joint].push_back({(1.0 - c.t) * length, v});
+    // Along the bone's line, so that a vertex past an end is as far as it is past it.
+    near[parent].push_back({std::abs(c.t_line) * length, v});
+    near[c.joint].push_back({std::abs(1.0 - c.t_line) * length, v});
   }
   // Local radius at a joint: median distance to their bone of its partition's vertices.
   std::vector<std::vector<double>> distances(joints);
@@ -45,7 +46,7 @@ VertexGroups groups_from_bone_coordinates(const Skeleton& skeleton, const Vertic
   for (int j = 0; j < joints; ++j)
     if (skeleton.joints[j].parent >= 0) ++degree[j], ++degree[skeleton.joints[j].parent];
   for (int j = 0; j < joints; ++j) {
-    if (degree[j] <= 1) {  // an end: its whole cap (a hand, a foot, the top of the head)
+    if (degree[j] <= 1 && options.end_caps) {  // an end: its whole cap (a hand, a foot, the head)
       for (int v = 0; v < n; ++v)
         if (g.vertex_joint[v] == j) g.joint_groups[j].push_back(v);
       continue;
@@ -86,16 +87,17 @@ std::vector<BoneCoordinate> nearest_visible_bones(const Mesh& mesh, const Skelet
   parallel_for(n, threads, [&](int v) {
     const Eigen::Vector3d p = mesh.V.row(v).transpose();
     struct Candidate {
-      double distance, t;
+      double distance, t, t_line;
       int joint;
     };
     std::vector<Candidate> candidates;
     candidates.reserve(bones.size());
     for (int j : bones) {
+      const Eigen::Vector3d a = skeleton.joints[skeleton.joints[j].parent].position, b = skeleton.joints[j].position;
       double t = 0;
-      const double d = point_segment_distance(p, skeleton.joints[skeleton.joints[j].parent].position,
-                                              skeleton.joints[j].position, &t);
-      candidates.push_back({d, t, j});
+      const double d = point_segment_distance(p, a, b, &t);
+      const double len2 = (b - a).squaredNorm();
+      candidates.push_back({d, t, len2 > 0 ? (p - a).dot(b - a) / len2 : t, j});
     }
     std::sort(candidates.begin(), candidates.end(),
               [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
@@ -111,7 +113,7 @@ std::vector<BoneCoordinate> nearest_visible_bones(const Mesh& mesh, const Skelet
         break;
       }
     }
-    coords[v] = {chosen->joint, chosen->t, chosen->distance};
+    coords[v] = {chosen->joint, chosen->t, chosen->t_line, chosen->distance};
   });
   return coords;
 }

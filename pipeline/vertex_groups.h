@@ -14,8 +14,8 @@
 //    joint, a collar around a junction. Cores of neighbouring joints may overlap (a vertex
 //    near both ends of a short bone); a core is not cut by the partition's half-way
 //    split, which would make a junction's core lopsided when its bones differ in length.
-//    At an end joint (a hand, a foot, the head) the core is its whole partition group, the
-//    distal part of the extremity. A ring's centroid is the limb's centre at the joint in
+//    At an end joint (a hand, a foot, the head) of an extracted skeleton the core is its
+//    whole partition group, the distal part of the extremity (see end_caps). A ring's centroid is the limb's centre at the joint in
 //    any pose, where the whole partition group of a bent elbow or knee would put its
 //    centroid inside the bend, outside the limb.
 #include <vector>
@@ -29,12 +29,18 @@ struct BoneCoordinate {
   int joint = -1;       // the bone's child joint (the bone runs parent[joint] -> joint);
                         // -1 when the skeleton has a single joint
   double t = 0;         // projection parameter on the bone, clamped to [0, 1]
+  double t_line = 0;    // the same on the bone's line, unclamped (< 0 or > 1 past an end)
   double distance = 0;  // distance from the vertex to the bone
 };
 
 struct VertexGroupOptions {
   double core_width = 0.5;    // core half-width along the skeleton, in local radii
   int min_core_vertices = 12; // a thinner core takes the nearest vertices up to this many
+  // An end joint's core is its whole partition group (the extremity past the middle of
+  // its bone) when the joints are placed by the method at their cores' centroids; a
+  // given skeleton's end joint can sit anywhere (at the base of the head, say), so it
+  // gets a ring like the others.
+  bool end_caps = true;
 };
 
 struct VertexGroups {
