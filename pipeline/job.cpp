@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "errors.h"
+#include "source_skeleton.h"
 
 namespace bsc {
 namespace {
@@ -27,7 +28,34 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   source->timings_ms["load"] = elapsed_ms(start);
   if (progress) progress({"load source", 1, 1});
   cancel.throw_if_cancelled();
-  if (!options.source_skeleton_file.empty()) source->skeleton = read_skeleton(options.source_skeleton_file);
+
+  // The skeleton stage: extracted (contraction, surgery, joints), or the given skeleton's
+  // vertex groups.
+  SourceSkeletonOptions skeleton_options;
+  skeleton_options.threads = options.threads;
+  SourceSkeleton skeleton;
+  if (options.source_skeleton_file.empty()) {
+    skeleton = extract_source_skeleton(source->mesh, skeleton_options, &cancel,
+                                       [&](const std::string& stage, int done, int total) {
+                                         if (progress) progress({"skeleton: " + stage, done, total});
+                                       });
+  } else {
+    if (progress) progress({"skeleton: vertex groups", 0, 1});
+    std::vector<int> file_vertex_joint;
+    const Skeleton given = read_skeleton(options.source_skeleton_file, &file_vertex_joint);
+    skeleton = fit_given_skeleton(source->mesh, given, skeleton_options, &cancel);
+    if (!file_vertex_joint.empty())
+      skeleton.notes.push_back(options.source_skeleton_file + ": its vertex_joint is not used; the vertex groups are computed");
+    if (progress) progress({"skeleton: vertex groups", 1, 1});
+  }
+  source->skeleton = std::move(skeleton.skeleton);
+  source->vertex_joint = std::move(skeleton.vertex_joint);
+  source->joint_groups = std::move(skeleton.joint_groups);
+  for (auto& note : skeleton.notes) source->notes.push_back(std::move(note));
+  for (const auto& [stage, ms] : skeleton.timings_ms) source->timings_ms["skeleton: " + stage] = ms;
+  Eigen::VectorXf joint_field(source->vertex_joint.size());
+  for (size_t v = 0; v < source->vertex_joint.size(); ++v) joint_field[v] = static_cast<float>(source->vertex_joint[v]);
+  source->fields["joint"] = std::move(joint_field);
   return source;
 }
 

@@ -38,6 +38,10 @@ struct SourceResult {
   std::vector<int> file_index;          // mesh vertex -> vertex in the file
   Skeleton skeleton;                    // empty until the skeleton stage has run
   std::vector<int> vertex_joint;        // each vertex's joint (the joint-to-surface map)
+  // Per joint, the "core" vertices whose centroid is the joint: a ring around the limb at
+  // the joint (the whole extremity at an end joint). Transfer carries these through the
+  // correspondence: target joint = centroid of the mapped core (paper eq. 12).
+  std::vector<std::vector<int>> joint_groups;
   SkinWeights weights;
   std::vector<int> base_points;         // vertex indices
   // Named per-vertex scalar fields for display (e.g. "sihks", "weights:<joint>").
