@@ -36,6 +36,11 @@ SourceSkeleton extract_source_skeleton(const Mesh& mesh, const SourceSkeletonOpt
   out.curve = collapse_to_curve_skeleton(contraction.V, mesh.F, options.surgery, cancel);
   refine_embedding(out.curve, mesh.V, contraction.V, mesh.F);
   out.timings_ms["surgery"] = ms_since(t);
+  out.curve_nodes = out.curve.num_nodes();
+  for (const auto& a : out.curve.adjacency()) {
+    out.curve_ends += a.size() == 1;
+    out.curve_branches += a.size() >= 3;
+  }
   if (progress) progress("surgery", 1, 1);
   if (cancel) cancel->throw_if_cancelled();
 

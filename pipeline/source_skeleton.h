@@ -30,6 +30,9 @@ struct SourceSkeleton {
   std::map<std::string, double> timings_ms;    // "contraction", "surgery", "joints", "groups"
   bool extracted = false;                      // false: the skeleton was given
   bool human = false;                          // recognised as a person (extracted only)
+  // The raw curve skeleton before clean-up (extracted only): how many nodes, ends
+  // (degree 1) and branch nodes (degree >= 3) the surgery produced.
+  int curve_nodes = 0, curve_ends = 0, curve_branches = 0;
   Vertices contracted;                         // the contracted mesh's positions (extracted only)
   CurveSkeleton curve;                         // the curve skeleton (extracted only)
 };

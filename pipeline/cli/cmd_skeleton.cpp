@@ -32,6 +32,7 @@ struct Options {
   std::string contracted;
   int threads = 1;
   bool json = false;
+  bool generic = false;
 };
 
 // Mesh-order arrays to the file's vertex order. Vertices the loader dropped (other
@@ -85,6 +86,8 @@ Json summary_json(const std::string& file, const SourceSkeleton& r) {
   j["branches"] = branches;
   j["end_joints"] = end_names;
   j["human"] = r.human;
+  if (r.extracted)
+    j["curve_skeleton"] = {{"nodes", r.curve_nodes}, {"ends", r.curve_ends}, {"branches", r.curve_branches}};
   Json names = Json::array(), parents = Json::array();
   for (const auto& joint : r.skeleton.joints) {
     names.push_back(joint.name);
@@ -142,6 +145,7 @@ FrameRun run_one(const std::string& file, const Options& o, const Skeleton* give
   run.loaded = clean_mesh(run.raw, file, {});
   SourceSkeletonOptions so;
   so.threads = o.threads;
+  so.joints.recognise_human = !o.generic;
   if (given) run.result = fit_given_skeleton(run.loaded.mesh, *given, so, &cancel);
   else run.result = extract_source_skeleton(run.loaded.mesh, so, &cancel);
   for (const auto& f : run.loaded.report.findings)
@@ -201,6 +205,7 @@ int run_each(const Options& o) {
   // How the direct extraction varies over the frames.
   Json frames = Json::array();
   std::map<int, int> joint_counts, end_counts;
+  std::vector<int> curve_nodes, curve_ends, curve_branches;
   std::map<std::string, int> hierarchies;
   std::string first_signature;
   int ok = 0, human = 0;
@@ -215,6 +220,9 @@ int run_each(const Options& o) {
     ++hierarchies[sig];
     ++joint_counts[r.result.skeleton.size()];
     ++end_counts[j["ends"].get<int>()];
+    curve_nodes.push_back(r.result.curve_nodes);
+    curve_ends.push_back(r.result.curve_ends);
+    curve_branches.push_back(r.result.curve_branches);
     human += r.result.human;
     ++ok;
     Json positions = Json::array();
@@ -257,6 +265,12 @@ int run_each(const Options& o) {
   summary["joint_count_histogram"] = jc;
   summary["end_count_histogram"] = ec;
   summary["distinct_hierarchies"] = static_cast<int>(hierarchies.size());
+  auto range = [](const std::vector<int>& x) {
+    if (x.empty()) return Json(nullptr);
+    return Json{{"min", *std::min_element(x.begin(), x.end())}, {"max", *std::max_element(x.begin(), x.end())}};
+  };
+  summary["curve_skeleton"] = {{"nodes", range(curve_nodes)}, {"ends", range(curve_ends)},
+                               {"branches", range(curve_branches)}};
   int most = 0;
   for (const auto& [sig, count] : hierarchies) most = std::max(most, count);
   summary["frames_with_most_common_hierarchy"] = most;
@@ -279,6 +293,12 @@ int run_each(const Options& o) {
     for (const auto& [k, v] : joint_counts) std::cout << k << " joints: " << v << " frame(s); ";
     std::cout << "\n  hierarchies     " << hierarchies.size() << " distinct; the most common in " << most
               << " frame(s)\n";
+    if (!curve_nodes.empty())
+      std::cout << "  curve skeleton  " << summary["curve_skeleton"]["nodes"]["min"] << "-"
+                << summary["curve_skeleton"]["nodes"]["max"] << " nodes, " << summary["curve_skeleton"]["ends"]["min"]
+                << "-" << summary["curve_skeleton"]["ends"]["max"] << " ends, "
+                << summary["curve_skeleton"]["branches"]["min"] << "-" << summary["curve_skeleton"]["branches"]["max"]
+                << " branch nodes (before clean-up)\n";
     std::cout << "  bone length CV  mean " << (cv_count > 0 ? cv_sum / cv_count : 0.0) << ", max " << cv_max
               << " over " << cv_count << " bones present in every frame\n";
     std::cout << "  summary         " << target.string() << '\n';
@@ -303,6 +323,8 @@ void add_skeleton_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--contracted", opts->contracted, "Also write the contracted mesh (OBJ)");
   cmd->add_option("--threads", opts->threads, "Worker threads (0: every core)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", opts->json, "Print the summary as JSON");
+  cmd->add_flag("--generic", opts->generic,
+                "Do not recognise a person: joints at the curve skeleton's ends, branches and bends only");
   cmd->callback([&run, opts] {
     run = [opts] {
       if (!opts->each.empty() && !opts->mesh.empty())
