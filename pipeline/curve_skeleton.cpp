@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <queue>
 
 #include "topology.h"
@@ -34,7 +35,6 @@ class Surgery {
     vertex_faces_.resize(n_);
     ring_.assign(n_, 0.0);
     version_.assign(n_, 0);
-    quadric_version_.assign(n_, 0);
     alive_.assign(n_, 1);
     into_.assign(n_, -1);
     faces_.resize(F.rows());
@@ -60,16 +60,15 @@ class Surgery {
 
   void run(const CancelToken* cancel) {
     std::vector<Entry> storage;
-    storage.reserve(static_cast<size_t>(n_) * 16);
+    storage.reserve(static_cast<size_t>(n_) * 4);
     queue_ = Queue(std::greater<Entry>(), std::move(storage));
-    for (int i = 0; i < n_; ++i) push_out(i);
+    for (int i = 0; i < n_; ++i) push_best(i);
     long collapses = 0;
     while (alive_faces_ > 0 && !queue_.empty()) {
       const Entry e = queue_.top();
       queue_.pop();
-      if (!alive_[e.from] || !alive_[e.to] || version_[e.from] != e.from_version ||
-          quadric_version_[e.to] != e.to_version || !has_face(e.from, e.to))
-        continue;
+      // Stale unless nothing the cost depends on has changed since it was queued.
+      if (!alive_[e.from] || version_[e.from] != e.from_version) continue;
       collapse(e.from, e.to);
       if (cancel && (++collapses & 1023) == 0) cancel->throw_if_cancelled();
     }
@@ -101,10 +100,13 @@ class Surgery {
   }
 
  private:
+  // The cheapest collapse out of one vertex. A vertex has one live entry at a time: its
+  // version bumps whenever anything its collapse costs depend on changes (its ring, its
+  // quadric, or the quadric of a neighbour), which makes older entries stale.
   struct Entry {
     double cost;
     int from, to;
-    int from_version, to_version;
+    int from_version;
     bool operator>(const Entry& o) const { return cost > o.cost; }
   };
   using Queue = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
@@ -146,10 +148,17 @@ class Surgery {
     return options_.shape_weight * std::max(shape, 0.0) + options_.sampling_weight * sampling;
   }
 
-  // Queues every collapsible halfedge out of i (an edge is collapsible while it has a face).
-  void push_out(int i) {
+  // Queues the cheapest collapsible halfedge out of i (an edge is collapsible while it
+  // has a face): one entry per vertex keeps the heap small.
+  void push_best(int i) {
+    double best = std::numeric_limits<double>::infinity();
+    int to = -1;
     for (const Adjacent& x : neighbors_[i])
-      if (x.faces > 0) queue_.push({cost(i, x.v), i, x.v, version_[i], quadric_version_[x.v]});
+      if (x.faces > 0) {
+        const double c = cost(i, x.v);
+        if (c < best) best = c, to = x.v;
+      }
+    if (to >= 0) queue_.push({best, i, to, version_[i]});
   }
 
   static bool same_face(const std::array<int, 3>& a, const std::array<int, 3>& b) {
@@ -202,17 +211,16 @@ class Surgery {
     alive_[i] = 0;
     into_[i] = j;
 
-    // What changed: j's quadric and the rings of j and its neighbours. Entries out of
-    // those vertices, or into j, are now stale (their versions moved on): queue them anew.
-    ++quadric_version_[j];
+    // What changed: j's quadric and the rings of j and its neighbours, so the best
+    // collapse of each of them: bump their versions and queue them anew.
     ++version_[j];
     update_ring(j);
     for (const Adjacent& x : neighbors_[j]) {
       ++version_[x.v];
       update_ring(x.v);
     }
-    push_out(j);
-    for (const Adjacent& x : neighbors_[j]) push_out(x.v);
+    push_best(j);
+    for (const Adjacent& x : neighbors_[j]) push_best(x.v);
   }
 
   CurveSkeletonOptions options_;
@@ -222,8 +230,7 @@ class Surgery {
   std::vector<std::vector<Adjacent>> neighbors_;
   std::vector<std::vector<int>> vertex_faces_;
   std::vector<double> ring_;
-  std::vector<int> version_;          // bumps when the vertex's ring or quadric changes
-  std::vector<int> quadric_version_;  // bumps when its quadric changes
+  std::vector<int> version_;  // bumps when the vertex's best collapse may have changed
   std::vector<char> alive_;
   std::vector<int> into_;
   std::vector<std::array<int, 3>> faces_;

@@ -36,8 +36,9 @@ struct CurveSkeleton {
 };
 
 // Collapses edges of the contracted mesh (positions `contracted`, faces F) until no face
-// remains. Uses a priority queue with lazy invalidation: each vertex carries a version
-// that every collapse nearby bumps, so stale queue entries are skipped when popped.
+// remains. Uses a priority queue with lazy invalidation: the queue holds each vertex's
+// cheapest collapse, each vertex carries a version that every collapse nearby bumps, and
+// stale entries are skipped when popped.
 // Polls `cancel` every few thousand collapses.
 CurveSkeleton collapse_to_curve_skeleton(const Vertices& contracted, const Faces& F,
                                          const CurveSkeletonOptions& options = {},
