@@ -29,15 +29,6 @@ struct GraphPath {
   std::vector<int> nodes;
   Polyline line;
   std::vector<double> radius;
-  double radius_at(double S) const {
-    if (radius.size() < 2) return radius.empty() ? 0.0 : radius[0];
-    const auto& a = line.arclength;
-    const size_t k = std::min<size_t>(radius.size() - 2,
-                                      std::upper_bound(a.begin(), a.end(), S) - a.begin() - (S > 0 ? 1 : 0));
-    const double span = a[k + 1] - a[k];
-    const double u = span > 0 ? std::clamp((S - a[k]) / span, 0.0, 1.0) : 0.0;
-    return (1 - u) * radius[k] + u * radius[k + 1];
-  }
   double median_radius() const {
     std::vector<double> r = radius;
     if (r.empty()) return 0.0;

@@ -43,22 +43,10 @@ std::vector<double> node_radii(const CurveSkeleton& curve, const Vertices& origi
 
 }  // namespace
 
-double SkeletonChain::radius_at(double s) const {
-  if (radius.empty()) return 0.0;
-  const auto& a = line.arclength;
-  if (s <= 0 || radius.size() == 1) return radius.front();
-  if (s >= line.length()) return radius.back();
-  const size_t k = static_cast<size_t>(std::upper_bound(a.begin(), a.end(), s) - a.begin()) - 1;
-  const double span = a[k + 1] - a[k];
-  const double u = span > 0 ? (s - a[k]) / span : 0.0;
-  return (1 - u) * radius[k] + u * radius[k + 1];
-}
-
 void SkeletonGraph::decompose() {
   keys.clear();
   chains.clear();
   const int m = static_cast<int>(adjacency.size());
-  node_chains.assign(m, {});
   for (int n = 0; n < m; ++n)
     if (alive[n] && is_key(n)) keys.push_back(n);
   // Each chain is met from both of its keys; remember the (key, first neighbour) pairs
@@ -86,20 +74,12 @@ void SkeletonGraph::decompose() {
       chains.push_back(std::move(c));
     }
   }
-  for (size_t c = 0; c < chains.size(); ++c)
-    for (int n : chains[c].nodes) node_chains[n].push_back(static_cast<int>(c));
 }
 
 int SkeletonGraph::index_in_chain(int c, int node) const {
   const auto& nodes = chains[c].nodes;
   const auto it = std::find(nodes.begin(), nodes.end(), node);
   return it == nodes.end() ? -1 : static_cast<int>(it - nodes.begin());
-}
-
-double SkeletonGraph::project_onto_chain(int c, int node, const Eigen::Vector3d& p, double* distance) const {
-  const int k = std::max(0, index_in_chain(c, node));
-  // Segments within two of the owner on either side: the vertex's own cross-section.
-  return chains[c].line.project(p, k - 2, k + 2, distance);
 }
 
 int SkeletonGraph::node_on_path(const std::vector<int>& path, double s) {

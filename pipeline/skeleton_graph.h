@@ -29,7 +29,6 @@ struct SkeletonChain {
   std::vector<int> nodes;   // graph nodes along the chain, a first and b last
   Polyline line;            // their positions
   std::vector<double> radius;  // local radius at each point
-  double radius_at(double s) const;
 };
 
 struct SkeletonGraph {
@@ -41,7 +40,6 @@ struct SkeletonGraph {
   // The chain decomposition of the live graph (filled by decompose()).
   std::vector<int> keys;                  // live nodes with degree != 2
   std::vector<SkeletonChain> chains;
-  std::vector<std::vector<int>> node_chains;  // node -> chains through or ending at it
   int cycles_broken = 0;
   int branches_pruned = 0;
   int junctions_merged = 0;
@@ -57,9 +55,6 @@ struct SkeletonGraph {
   // Re-attaches every branch hanging off `path` (neighbours of path nodes that are not on
   // the path) to `target`, a node of the path. Call decompose() afterwards.
   void move_branches_to(const std::vector<int>& path, int target);
-  // Arclength along chain c of original vertex position p owned by graph node `node`:
-  // projection onto the chain segments around that node. Writes the distance.
-  double project_onto_chain(int c, int node, const Eigen::Vector3d& p, double* distance = nullptr) const;
 };
 
 // Builds the cleaned graph: notes describe what was changed (cycles, pruned, merged).
