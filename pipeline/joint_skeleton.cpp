@@ -117,11 +117,16 @@ class Builder {
     lo = std::clamp(lo, 0.0, L);
     hi = std::clamp(hi, lo, L);
     const double tol = tolerance(p.median_radius());
+    // The path's first segment joins the trunk junction, which may have been moved to the
+    // trunk's centre (human_layout.h): its corner is no joint, so chords stop short of it.
+    const double floor = p.line.arclength.size() > 1 ? p.line.arclength[1] : 0.0;
     double best = tol, best_s = std::clamp(fallback, lo, hi);
     for (size_t k = 0; k < p.line.points.size(); ++k) {
       const double s = p.line.arclength[k];
-      if (s < lo || s > hi) continue;
-      const double b = p.line.bend(s, std::max(h, 1.5 * p.radius[k]));
+      if (s < lo || s > hi || s <= floor) continue;
+      const double scale = std::max(h, 1.5 * p.radius[k]);
+      const double b = point_segment_distance(p.line.at(s), p.line.at(std::max(s - scale, floor)),
+                                              p.line.at(std::min(s + scale, L)));
       if (b > best) best = b, best_s = s;
     }
     return best_s;
@@ -166,7 +171,7 @@ class Builder {
   Eigen::Vector3d place_leg(const GraphPath& p, const std::string& side, double H,
                             const Eigen::Vector3d& sideways, const Eigen::Vector3d& up) {
     const double L = p.line.length();
-    const double h = 0.05 * H;
+    const double h = 0.1 * H;  // the scale a bend is measured at: above the zigzags of baggy trousers
     const double gap = 0.03 * L;
     double ankle = pick(p, L - 0.15 * H, L - 0.03 * H, L - 0.08 * H, h);
     double knee = pick(p, ankle - 0.30 * H, ankle - 0.16 * H, ankle - 0.224 * H, h);
