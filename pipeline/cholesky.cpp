@@ -97,6 +97,11 @@ struct SparseCholesky::Impl {
         common.c.supernodal = CHOLMOD_SIMPLICIAL;
         break;
     }
+    if (o.ordering != CholeskyOrdering::Default) {
+      common.c.nmethods = 1;
+      common.c.method[0].ordering =
+          o.ordering == CholeskyOrdering::Amd ? CHOLMOD_AMD : CHOLMOD_METIS;
+    }
   }
   ~Impl() {
     workspace.release(&common.c);

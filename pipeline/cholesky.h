@@ -15,8 +15,18 @@ enum class CholeskyMethod {
   Simplicial,  // LDL' column by column; usually fastest for surface meshes below ~50k vertices
 };
 
+// Fill-reducing ordering (CHOLMOD; the Eigen fallback always uses AMD).
+enum class CholeskyOrdering {
+  Amd,     // approximate minimum degree: fastest to compute
+  Metis,   // nested dissection: less fill on large 2D-like meshes (surfaces)
+  Default  // CHOLMOD's default strategy (AMD, METIS when AMD's fill looks poor)
+};
+
 struct CholeskyOptions {
-  CholeskyMethod method = CholeskyMethod::Auto;
+  // Simplicial by default: with the reference BLAS of this platform, supernodal LL' was
+  // slower at every size measured (2.5k-160k vertices; bench_geometry BM_Factorize).
+  CholeskyMethod method = CholeskyMethod::Simplicial;
+  CholeskyOrdering ordering = CholeskyOrdering::Default;
 };
 
 class SparseCholesky {

@@ -14,8 +14,7 @@ inline int next(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
 inline int prev(int h) { return h % 3 == 0 ? h + 2 : h - 1; }
 
 // Cotangent of the angle opposite the side of length a in a triangle with sides a, b, c.
-double cot_opposite(double a, double b, double c) {
-  const double area = triangle_area(a, b, c);
+double cot_opposite(double a, double b, double c, double area) {
   return area > 0 ? (b * b + c * c - a * a) / (4 * area) : 0.0;
 }
 
@@ -36,36 +35,46 @@ IntrinsicTriangulation intrinsic_delaunay(int num_vertices, const Faces& F_in,
   auto tail = [&](int h) { return F(h / 3, h % 3); };
   auto head = [&](int h) { return F(h / 3, (h % 3 + 1) % 3); };
 
-  // Twins: sort halfedges by undirected edge; an edge with exactly two halfedges of opposite
-  // direction is interior, anything else (boundary, non-manifold, inconsistent) stays put.
+  // Twins: an edge with exactly two halfedges of opposite direction is interior; anything
+  // else (boundary, non-manifold, inconsistently oriented) stays put. Halfedges bucketed by
+  // tail vertex: the twin of a->b is the one b->a in b's bucket.
   std::vector<int> twin(nh, -1);
   {
-    std::vector<int> order(nh);
-    std::iota(order.begin(), order.end(), 0);
-    auto key = [&](int h) {
-      const int a = tail(h), b = head(h);
-      return std::pair<int, int>(std::min(a, b), std::max(a, b));
-    };
-    std::sort(order.begin(), order.end(), [&](int x, int y) { return key(x) < key(y); });
-    for (int i = 0; i < nh;) {
-      int j = i + 1;
-      while (j < nh && key(order[j]) == key(order[i])) ++j;
-      if (j - i == 2 && tail(order[i]) == head(order[i + 1])) {
-        twin[order[i]] = order[i + 1];
-        twin[order[i + 1]] = order[i];
+    std::vector<int> tails(nh), heads(nh);
+    for (int f = 0; f < m; ++f)
+      for (int k = 0; k < 3; ++k) {
+        tails[3 * f + k] = F(f, k);
+        heads[3 * f + k] = F(f, (k + 1) % 3);
       }
-      i = j;
+    std::vector<int> offsets(num_vertices + 1, 0);
+    for (int h = 0; h < nh; ++h) ++offsets[tails[h] + 1];
+    for (int v = 0; v < num_vertices; ++v) offsets[v + 1] += offsets[v];
+    // by_tail holds each bucket's heads and halfedge ids side by side.
+    std::vector<std::pair<int, int>> by_tail(nh);
+    std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+    for (int h = 0; h < nh; ++h) by_tail[fill[tails[h]]++] = {heads[h], h};
+    for (int h = 0; h < nh; ++h) {
+      const int a = tails[h], b = heads[h];
+      int match = -1, same = 0, opposite = 0;
+      for (int i = offsets[b]; i < offsets[b + 1]; ++i)
+        if (by_tail[i].first == a) {
+          match = by_tail[i].second;
+          ++opposite;
+        }
+      for (int i = offsets[a]; i < offsets[a + 1]; ++i) same += by_tail[i].first == b;
+      if (opposite == 1 && same == 1 && match != h) twin[h] = match;
     }
   }
-  (void)num_vertices;
 
   // Locally Delaunay: cot of the two angles opposite the edge sum to >= 0 (with a small
   // relative tolerance so that co-circular quads do not flip back and forth).
+  std::vector<double> area(m);
+  for (int f = 0; f < m; ++f) area[f] = triangle_area(len[3 * f], len[3 * f + 1], len[3 * f + 2]);
   auto non_delaunay = [&](int h) {
     const int t = twin[h];
     if (t < 0) return false;
-    const double c1 = cot_opposite(len[h], len[next(h)], len[prev(h)]);
-    const double c2 = cot_opposite(len[t], len[next(t)], len[prev(t)]);
+    const double c1 = cot_opposite(len[h], len[next(h)], len[prev(h)], area[h / 3]);
+    const double c2 = cot_opposite(len[t], len[next(t)], len[prev(t)], area[t / 3]);
     return c1 + c2 < -1e-10 * (std::abs(c1) + std::abs(c2));
   };
 
@@ -113,6 +122,10 @@ IntrinsicTriangulation intrinsic_delaunay(int num_vertices, const Faces& F_in,
     const int ca = 3 * f2, ad = 3 * f2 + 1, dc = 3 * f2 + 2;
     len[db] = l_db, len[bc] = l_bc, len[cd] = l_cd;
     len[ca] = l_ca, len[ad] = l_ad, len[dc] = l_cd;
+    // In the layout, c = (xc, yc) and d = (xd, yd) with yc > 0 > yd; the new triangles
+    // (d, b, c) and (c, a, d) split the quad along cd.
+    area[f1] = triangle_area(l_db, l_bc, l_cd);
+    area[f2] = triangle_area(l_ca, l_ad, l_cd);
     auto link = [&](int x, int y) {
       twin[x] = y;
       if (y >= 0) twin[y] = x;

@@ -57,6 +57,48 @@ class DeflatedOp {
   mutable Eigen::VectorXd c_;
 };
 
+// Lanczos steps of the completeness probe.
+constexpr int kProbeSteps = 16;
+
+// The largest Ritz value of the deflated operator after `steps` Lanczos steps from a
+// deterministic start (full reorthogonalisation; a handful of solves). Ritz values bound
+// the largest eigenvalue from below, so a value above nu_k proves a missed eigenpair; an
+// eigenvalue missed by a wide margin (as when a cluster's copy is replaced by the next
+// cluster's value) is separated from the rest and shows within a few steps.
+double largest_deflated_ritz_value(const ShiftInvertOp& op, const Eigen::MatrixXd& Q, int steps) {
+  const Eigen::Index n = Q.rows();
+  DeflatedOp deflated(op, Q);
+  Eigen::MatrixXd K(n, steps + 1);
+  Eigen::VectorXd v(n);
+  std::uint64_t state = 0x2545F4914F6CDD1Dull;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    v[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+  }
+  v -= Q * (Q.transpose() * v);
+  K.col(0) = v / v.norm();
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(steps, steps);
+  Eigen::VectorXd w(n);
+  int used = 0;
+  for (int j = 0; j < steps; ++j) {
+    deflated.perform_op(K.col(j).data(), w.data());
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::VectorXd h = K.leftCols(j + 1).transpose() * w;
+      w.noalias() -= K.leftCols(j + 1) * h;
+      T.col(j).head(j + 1) += h;
+    }
+    used = j + 1;
+    const double beta = w.norm();
+    if (j + 1 < steps) T(j + 1, j) = beta;
+    if (!(beta > 1e-12)) break;
+    K.col(j + 1) = w / beta;
+  }
+  const Eigen::MatrixXd Tu = T.topLeftCorner(used, used).selfadjointView<Eigen::Upper>();
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Tu, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
+}
+
 // Dominant pairs of the deflated operator, as Laplacian eigenvalues (ascending).
 struct DeflatedResult {
   bool ok = false;
@@ -136,19 +178,16 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   // symmetric shape (sphere, capsule, torus) has such multiplicities. Run it again on the
   // complement of what was found: any eigenvalue it returns below the largest kept one was
   // missed; add it and repeat.
-  // A loose run decides (Ritz values bound the dominant eigenvalue from below, so a loose
-  // estimate under the largest kept value proves a miss); only then a tight run supplies
-  // accurate pairs.
+  // A short probe decides; only then a converged run supplies accurate pairs.
   for (int round = 0; round < options.completeness_rounds; ++round) {
     const int pairs =
         std::min<int>(options.completeness_pairs, static_cast<int>(n - vectors.cols()) - 21);
     if (pairs < 1) break;
     const double largest = values.maxCoeff();
-    DeflatedResult probe =
-        deflated_pairs(op, vectors, pairs, ops.shift, 1e-4, options.max_restarts);
-    restarts += probe.restarts;
-    solves += probe.solves;
-    if (!probe.ok || probe.values.minCoeff() >= largest * (1 + 1e-3)) break;
+    // nu = 1 / (lambda + eps): a missed lambda below `largest` has nu above this.
+    const double nu_bound = 1.0 / (largest + ops.shift);
+    solves += kProbeSteps;
+    if (largest_deflated_ritz_value(op, vectors, kProbeSteps) <= nu_bound * (1 + 1e-9)) break;
     DeflatedResult found =
         deflated_pairs(op, vectors, pairs, ops.shift, options.tolerance, options.max_restarts);
     restarts += found.restarts;
