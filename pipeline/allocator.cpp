@@ -9,9 +9,9 @@ namespace bsc {
 
 void keep_freed_memory_for_reuse() {
 #if defined(__GLIBC__)
-  // glibc's ceiling for the threshold (32 MB on 64-bit; larger values are refused): blocks
-  // up to it come from the heap, which is never trimmed.
-  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  // No mmap for large blocks (mmapped blocks go back to the kernel on free, so every
+  // allocation of a big vector would fault its pages in again) and no trimming of the heap.
+  mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, -1);
 #endif
 }

@@ -96,7 +96,7 @@ struct FastMarching::Impl {
   std::vector<int> offsets;
   std::vector<int> incident;
   int split_corners = 0;
-  double max_edge = 0;
+  std::vector<double> longest_edge;  // per vertex: its longest incident edge
 
   struct Workspace {
     std::vector<double> value;
@@ -151,13 +151,15 @@ FastMarching::Impl::Impl(const Vertices& V, const Faces& F) : n(static_cast<int>
     }
     return count == 1 ? other : -1;
   };
-  triangles.reserve(static_cast<size_t>(F.rows()) * 3 + F.rows() / 4);
+  longest_edge.assign(n, 0.0);
+  // Three corners per face, and at most one of them obtuse (split in two).
+  triangles.reserve(static_cast<size_t>(F.rows()) * 4);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int c = F(f, k), p = F(f, (k + 1) % 3), q = F(f, (k + 2) % 3);
       const Eigen::Vector3d ep = V.row(p) - V.row(c), eq = V.row(q) - V.row(c);
       const double lp = ep.norm(), lq = eq.norm();
-      max_edge = std::max(max_edge, lp);
+      longest_edge[c] = std::max(longest_edge[c], std::max(lp, lq));
       if (lp <= 0 || lq <= 0) continue;
       const double cos_c = std::clamp(ep.dot(eq) / (lp * lq), -1.0, 1.0);
       const Vec2 P(lp, 0.0), Q(lq * cos_c, lq * std::sqrt(std::max(0.0, 1 - cos_c * cos_c)));
@@ -247,7 +249,6 @@ int FastMarching::Impl::march(const std::vector<int>& sources, double max_distan
     push(0.0, s);
   }
   int lowered = 0;
-  const double band = 2 * max_edge;
   while (!w.heap.empty()) {
     std::pop_heap(w.heap.begin(), w.heap.end(), heap_less);
     const auto [t, v] = w.heap.back();
@@ -257,7 +258,7 @@ int FastMarching::Impl::march(const std::vector<int>& sources, double max_distan
     // Lowering: the new front stops where the old distance is smaller, but only a band of
     // two edges beyond that, so that the vertices next to the bisector are still updated
     // through whole triangles of the new front rather than through its edges alone.
-    if (lower_only && t >= distance[v] + band) continue;
+    if (lower_only && t >= distance[v] + 2 * longest_edge[v]) continue;
     const bool first_time = w.frozen[v] != kReopened;
     w.frozen[v] = run;
     if (t < distance[v]) {

@@ -48,7 +48,10 @@ class FastMarching {
 
 struct HeatGeodesicOptions {
   // Diffusion time t = time_scale * h^2, h the mean edge length (Crane et al.: t = h^2).
-  // Larger values smooth the distance (and its errors near the source).
+  // Larger values smooth the distance (and its errors near the source). The heat decays by
+  // about e per sqrt(t) of distance, so it underflows double precision beyond ~700 sqrt(t)
+  // (about 700 edge lengths at the default: a 1M-vertex human); raise time_scale for meshes
+  // that fine.
   double time_scale = 1.0;
 };
 

@@ -99,10 +99,15 @@ Eigen::MatrixXd HeatGeodesicSolver::Impl::solve(const std::vector<std::vector<in
     const double a = area[f];
     for (int j = 0; j < k; ++j) {
       const double* u = U.col(j).data();
-      const double gx = u[i0] * g0x + u[i1] * g1x + u[i2] * g2x;
-      const double gy = u[i0] * g0y + u[i1] * g1y + u[i2] * g2y;
+      double gx = u[i0] * g0x + u[i1] * g1x + u[i2] * g2x;
+      double gy = u[i0] * g0y + u[i1] * g1y + u[i2] * g2y;
+      // Far from the source u is ~1e-190 on a large mesh (it decays by e per edge): scale
+      // before squaring, which would underflow below 1e-154.
+      const double largest = std::max(std::abs(gx), std::abs(gy));
+      if (!(largest > 0)) continue;
+      gx /= largest;
+      gy /= largest;
       const double norm = std::sqrt(gx * gx + gy * gy);
-      if (!(norm > 0)) continue;
       const double xx = -gx / norm * a, xy = -gy / norm * a;
       double* b = B.col(j).data();
       b[i0] += xx * g0x + xy * g0y;

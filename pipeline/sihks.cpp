@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include "spectrum.h"
 
@@ -27,7 +28,25 @@ Eigen::MatrixXd heat_kernel_signature(const Spectrum& spectrum, const Eigen::Vec
     for (Eigen::Index i = 0; i < k; ++i)
       decay(i, j) = std::exp(-times[j] * std::max(spectrum.values[i], 0.0));
   const Eigen::MatrixXd squared = spectrum.vectors.array().square().matrix();
-  return squared * decay;
+  // Terms with t (lambda_i - lambda_min) > 50 weigh under e^-50 = 2e-22 of the smallest
+  // eigenvalue's term, far below double precision of the sum: at large t only the first
+  // eigenpairs count. Consecutive times that need a similar number of eigenpairs (within a
+  // factor 2) share one matrix product.
+  const double lambda_min = std::max(spectrum.values.minCoeff(), 0.0);
+  const Eigen::Index nt = times.size();
+  std::vector<Eigen::Index> needed(nt, 0);
+  for (Eigen::Index j = 0; j < nt; ++j)
+    for (Eigen::Index i = 0; i < k; ++i)
+      if (times[j] * (std::max(spectrum.values[i], 0.0) - lambda_min) <= 50.0) needed[j] = i + 1;
+  Eigen::MatrixXd h(squared.rows(), nt);
+  for (Eigen::Index j0 = 0; j0 < nt;) {
+    Eigen::Index used = needed[j0], j1 = j0 + 1;
+    while (j1 < nt && 2 * needed[j1] >= used) used = std::max(used, needed[j1++]);
+    h.middleCols(j0, j1 - j0).noalias() =
+        squared.leftCols(used) * decay.block(0, j0, used, j1 - j0);
+    j0 = j1;
+  }
+  return h;
 }
 
 Eigen::VectorXd sihks_times(const Spectrum& spectrum, const SihksOptions& o) {

@@ -107,6 +107,18 @@ TEST(FastMarching, UnitSphereGreatCircleDistances) {
   EXPECT_LT(worst, 0.01);
 }
 
+// Heat decays by about e per edge: across a long, finely meshed shape u falls below 1e-154,
+// where squaring its gradient underflows. The far end must still get the right distance.
+TEST(HeatMethod, LongShapeWhereTheHeatIsTinyStillGetsDistances) {
+  const Mesh c = test::capsule(60.0, 0.2, 4, 8);
+  const int bottom = 0, top = static_cast<int>(c.V.rows()) - 1;
+  const HeatGeodesicSolver heat(c.V, c.F);
+  const Eigen::VectorXd d = heat.distance({bottom});
+  const Eigen::VectorXd f = fast_marching_distance(c.V, c.F, {bottom});
+  EXPECT_GT(f[top], 60.0);
+  EXPECT_NEAR(d[top], f[top], 0.03 * f[top]);
+}
+
 TEST(Geodesics, SeveralSourcesGiveTheMinimumAndIncrementalLoweringMatches) {
   const Mesh s = test::torus(40, 20, 1.0, 0.3);
   const FastMarching fmm(s.V, s.F);
