@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "allocator.h"
+#include "process_tuning.h"
 #include "atomic_file.h"
 #include "commands.h"
 #include "errors.h"
@@ -32,7 +32,7 @@ void add_registered_commands(CLI::App& app, CommandRun& run) {
 }  // namespace bsc::cli
 
 int main(int argc, char** argv) {
-  bsc::keep_freed_memory_for_reuse();
+  bsc::tune_process_for_batch_work();
   CLI::App app{"BSC Rig: consistent skeletons and rigs from human pose sequences"};
   app.set_version_flag("--version", std::string("bsc ") + BSC_VERSION);
   app.require_subcommand(1);
