@@ -57,6 +57,9 @@ class DeflatedOp {
   mutable Eigen::VectorXd c_;
 };
 
+// Largest mesh solved densely when nearly the whole spectrum is asked for.
+constexpr Eigen::Index kDenseLimit = 3000;
+
 // Lanczos steps of the completeness probe.
 constexpr int kProbeSteps = 16;
 
@@ -153,13 +156,20 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   if (k == 0) return {Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)};
   if ((ops.mass.array() <= 0).any())
     throw std::invalid_argument("laplace_spectrum: non-positive mass");
-  if (n <= options.dense_below || 2 * k + 1 > n) return dense_spectrum(ops.L, ops.mass, k);
+  if (n <= options.dense_below) return dense_spectrum(ops.L, ops.mass, k);
+  if (k + 2 > n) {
+    // Lanczos needs k < ncv <= n; almost the whole spectrum is a dense problem.
+    if (n <= kDenseLimit) return dense_spectrum(ops.L, ops.mass, k);
+    throw std::invalid_argument("laplace_spectrum: " + std::to_string(k) + " eigenpairs of a " +
+                                std::to_string(n) + "-vertex mesh is the whole spectrum");
+  }
   if (!ops.shifted.ok())
     throw std::invalid_argument("laplace_spectrum: operators are not factorised");
 
   const Eigen::VectorXd sqrt_mass = ops.mass.cwiseSqrt();
   ShiftInvertOp op(ops.shifted, sqrt_mass);
-  const int ncv = options.ncv > k ? std::min<int>(options.ncv, n) : std::min<int>(n, 2 * k + 1);
+  const int ncv = options.ncv > k ? std::min<int>(options.ncv, static_cast<int>(n))
+                                  : std::min<int>(static_cast<int>(n), 2 * k + 1);
   Spectra::SymEigsShiftSolver<ShiftInvertOp> eigs(op, k, ncv, -ops.shift);
   // A fixed start vector keeps results reproducible (Spectra's default is also seeded).
   eigs.init();
@@ -175,10 +185,9 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
 
   // Single-vector Lanczos finds one vector per exactly repeated eigenvalue (in exact
   // arithmetic) and may end with the next cluster's value in place of a missing copy; a
-  // symmetric shape (sphere, capsule, torus) has such multiplicities. Run it again on the
-  // complement of what was found: any eigenvalue it returns below the largest kept one was
-  // missed; add it and repeat.
-  // A short probe decides; only then a converged run supplies accurate pairs.
+  // symmetric shape (sphere, capsule, torus) has such multiplicities. Look at the
+  // complement of what was found: a short probe decides whether anything below the largest
+  // kept value was missed; only then a converged run supplies the missing pairs.
   for (int round = 0; round < options.completeness_rounds; ++round) {
     const int pairs =
         std::min<int>(options.completeness_pairs, static_cast<int>(n - vectors.cols()) - 21);
@@ -235,7 +244,7 @@ Spectrum laplace_spectrum(const SparseMatrix& L, const Eigen::VectorXd& mass, in
                           const SpectrumOptions& options) {
   const Eigen::Index n = mass.size();
   const int kk = std::clamp(k, 0, static_cast<int>(n));
-  if (n <= options.dense_below || 2 * kk + 1 > n) {
+  if (n <= options.dense_below || (kk + 2 > n && n <= kDenseLimit)) {
     if (L.rows() != n || L.cols() != n)
       throw std::invalid_argument("laplace_spectrum: size mismatch");
     return kk == 0 ? Spectrum{Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)}
