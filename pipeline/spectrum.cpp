@@ -57,6 +57,51 @@ class DeflatedOp {
   mutable Eigen::VectorXd c_;
 };
 
+// Largest mesh solved densely when nearly the whole spectrum is asked for.
+constexpr Eigen::Index kDenseLimit = 3000;
+
+// Lanczos steps of the completeness probe.
+constexpr int kProbeSteps = 16;
+
+// The largest Ritz value of the deflated operator after `steps` Lanczos steps from a
+// deterministic start (full reorthogonalisation; a handful of solves). Ritz values bound
+// the largest eigenvalue from below, so a value above nu_k proves a missed eigenpair; an
+// eigenvalue missed by a wide margin (as when a cluster's copy is replaced by the next
+// cluster's value) is separated from the rest and shows within a few steps.
+double largest_deflated_ritz_value(const ShiftInvertOp& op, const Eigen::MatrixXd& Q, int steps) {
+  const Eigen::Index n = Q.rows();
+  DeflatedOp deflated(op, Q);
+  Eigen::MatrixXd K(n, steps + 1);
+  Eigen::VectorXd v(n);
+  std::uint64_t state = 0x2545F4914F6CDD1Dull;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    v[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+  }
+  v -= Q * (Q.transpose() * v);
+  K.col(0) = v / v.norm();
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(steps, steps);
+  Eigen::VectorXd w(n);
+  int used = 0;
+  for (int j = 0; j < steps; ++j) {
+    deflated.perform_op(K.col(j).data(), w.data());
+    for (int pass = 0; pass < 2; ++pass) {
+      const Eigen::VectorXd h = K.leftCols(j + 1).transpose() * w;
+      w.noalias() -= K.leftCols(j + 1) * h;
+      T.col(j).head(j + 1) += h;
+    }
+    used = j + 1;
+    const double beta = w.norm();
+    if (j + 1 < steps) T(j + 1, j) = beta;
+    if (!(beta > 1e-12)) break;
+    K.col(j + 1) = w / beta;
+  }
+  const Eigen::MatrixXd Tu = T.topLeftCorner(used, used).selfadjointView<Eigen::Upper>();
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Tu, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
+}
+
 // Dominant pairs of the deflated operator, as Laplacian eigenvalues (ascending).
 struct DeflatedResult {
   bool ok = false;
@@ -111,13 +156,20 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   if (k == 0) return {Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)};
   if ((ops.mass.array() <= 0).any())
     throw std::invalid_argument("laplace_spectrum: non-positive mass");
-  if (n <= options.dense_below || 2 * k + 1 > n) return dense_spectrum(ops.L, ops.mass, k);
+  if (n <= options.dense_below) return dense_spectrum(ops.L, ops.mass, k);
+  if (k + 2 > n) {
+    // Lanczos needs k < ncv <= n; almost the whole spectrum is a dense problem.
+    if (n <= kDenseLimit) return dense_spectrum(ops.L, ops.mass, k);
+    throw std::invalid_argument("laplace_spectrum: " + std::to_string(k) + " eigenpairs of a " +
+                                std::to_string(n) + "-vertex mesh is the whole spectrum");
+  }
   if (!ops.shifted.ok())
     throw std::invalid_argument("laplace_spectrum: operators are not factorised");
 
   const Eigen::VectorXd sqrt_mass = ops.mass.cwiseSqrt();
   ShiftInvertOp op(ops.shifted, sqrt_mass);
-  const int ncv = options.ncv > k ? std::min<int>(options.ncv, n) : std::min<int>(n, 2 * k + 1);
+  const int ncv = options.ncv > k ? std::min<int>(options.ncv, static_cast<int>(n))
+                                  : std::min<int>(static_cast<int>(n), 2 * k + 1);
   Spectra::SymEigsShiftSolver<ShiftInvertOp> eigs(op, k, ncv, -ops.shift);
   // A fixed start vector keeps results reproducible (Spectra's default is also seeded).
   eigs.init();
@@ -133,22 +185,18 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
 
   // Single-vector Lanczos finds one vector per exactly repeated eigenvalue (in exact
   // arithmetic) and may end with the next cluster's value in place of a missing copy; a
-  // symmetric shape (sphere, capsule, torus) has such multiplicities. Run it again on the
-  // complement of what was found: any eigenvalue it returns below the largest kept one was
-  // missed; add it and repeat.
-  // A loose run decides (Ritz values bound the dominant eigenvalue from below, so a loose
-  // estimate under the largest kept value proves a miss); only then a tight run supplies
-  // accurate pairs.
+  // symmetric shape (sphere, capsule, torus) has such multiplicities. Look at the
+  // complement of what was found: a short probe decides whether anything below the largest
+  // kept value was missed; only then a converged run supplies the missing pairs.
   for (int round = 0; round < options.completeness_rounds; ++round) {
     const int pairs =
         std::min<int>(options.completeness_pairs, static_cast<int>(n - vectors.cols()) - 21);
     if (pairs < 1) break;
     const double largest = values.maxCoeff();
-    DeflatedResult probe =
-        deflated_pairs(op, vectors, pairs, ops.shift, 1e-4, options.max_restarts);
-    restarts += probe.restarts;
-    solves += probe.solves;
-    if (!probe.ok || probe.values.minCoeff() >= largest * (1 + 1e-3)) break;
+    // nu = 1 / (lambda + eps): a missed lambda below `largest` has nu above this.
+    const double nu_bound = 1.0 / (largest + ops.shift);
+    solves += kProbeSteps;
+    if (largest_deflated_ritz_value(op, vectors, kProbeSteps) <= nu_bound * (1 + 1e-9)) break;
     DeflatedResult found =
         deflated_pairs(op, vectors, pairs, ops.shift, options.tolerance, options.max_restarts);
     restarts += found.restarts;
@@ -196,7 +244,7 @@ Spectrum laplace_spectrum(const SparseMatrix& L, const Eigen::VectorXd& mass, in
                           const SpectrumOptions& options) {
   const Eigen::Index n = mass.size();
   const int kk = std::clamp(k, 0, static_cast<int>(n));
-  if (n <= options.dense_below || 2 * kk + 1 > n) {
+  if (n <= options.dense_below || (kk + 2 > n && n <= kDenseLimit)) {
     if (L.rows() != n || L.cols() != n)
       throw std::invalid_argument("laplace_spectrum: size mismatch");
     return kk == 0 ? Spectrum{Eigen::VectorXd(0), Eigen::MatrixXd(n, 0)}
