@@ -244,32 +244,60 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     candidates.push_back(std::move(c));
     check(cancel);
   }
-  // Among hypotheses whose map keeps orientation, the one with the most consistent
-  // distance embedding: the full mirror fits the distances as well but reverses
-  // orientation; a partial swap (one pair of limbs exchanged) may keep orientation on
-  // part of the body but fits the distances clearly worse. With no hypothesis keeping
-  // orientation, the best fit (and a low confidence).
-  int chosen = -1;
-  for (size_t i = 0; i < candidates.size(); ++i) {
-    if (candidates[i].test.orientation <= options.min_orientation) continue;
-    if (chosen < 0 || candidates[i].test.residual < candidates[chosen].test.residual) chosen = static_cast<int>(i);
-  }
-  if (chosen < 0) {
-    chosen = 0;
-    for (size_t i = 1; i < candidates.size(); ++i)
-      if (candidates[i].test.residual < candidates[chosen].test.residual) chosen = static_cast<int>(i);
+  // The shortlist: hypotheses that fit the distances about as well as the best one. The
+  // full mirror always makes it (it fits exactly as well); the orientation correlation
+  // of a quick map is too weak to reject it in articulated poses, so each shortlisted
+  // hypothesis is tried for real: a short registration of the source onto the target
+  // from its map. A rigidly moving graph cannot follow an orientation-reversing map, so
+  // the mirror (and a limb swap) aligns clearly worse than the right labelling.
+  std::vector<int> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return candidates[a].test.residual < candidates[b].test.residual; });
+  std::vector<int> shortlist;
+  for (int i : order)
+    if (candidates[i].test.residual <= options.shortlist_residual_ratio * candidates[order[0]].test.residual &&
+        static_cast<int>(shortlist.size()) < options.shortlist)
+      shortlist.push_back(i);
+  int chosen = shortlist[0];
+  double chosen_cost = 0, rival_cost = 0;
+  if (source.graph && shortlist.size() > 1) {
+    std::vector<double> cost(shortlist.size());
+    RegistrationOptions quick = options.registration;
+    quick.iterations = options.hypothesis_iterations;
+    for (size_t k = 0; k < shortlist.size(); ++k) {
+      const Candidate& h = candidates[shortlist[k]];
+      const Eigen::MatrixXd Es = concat(columns(source.base_distances, h.s_cols),
+                                        orientation_features(source.mesh, source_gradients, h.s_cols, h.pairs),
+                                        options.orientation_weight);
+      const Eigen::MatrixXd Et = concat(columns(target.base_distances, h.t_cols),
+                                        orientation_features(target.mesh, target_gradients, h.t_cols, h.pairs),
+                                        options.orientation_weight);
+      const auto quick_map = nearest_assignment(Es, Et);
+      Vertices prior(quick_map.size(), 3);
+      for (size_t i = 0; i < quick_map.size(); ++i) prior.row(i) = target.mesh.V.row(quick_map[i]);
+      const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior,
+                                         Eigen::VectorXd::Ones(prior.rows()), target.sqrt_area, quick, cancel);
+      cost[k] = reg.alignment_cost();
+      if (std::getenv("BSC_DEBUG_HYPOTHESES")) std::fprintf(stderr, "  shortlisted %d: alignment %.5f\n", shortlist[k], cost[k]);
+    }
+    const size_t best = std::min_element(cost.begin(), cost.end()) - cost.begin();
+    chosen = shortlist[best];
+    chosen_cost = cost[best];
+    rival_cost = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < cost.size(); ++k)
+      if (k != best) rival_cost = std::min(rival_cost, cost[k]);
+    result.confidence = rival_cost > 0 ? std::clamp(1.0 - chosen_cost / rival_cost, 0.0, 1.0) : 0.0;
+  } else {
+    // No registration to try them with: the orientation correlation decides.
+    for (int i : shortlist)
+      if (candidates[i].test.orientation > candidates[chosen].test.orientation) chosen = i;
+    result.confidence = std::clamp(candidates[chosen].test.orientation, 0.0, 1.0);
   }
   const Candidate& c = candidates[chosen];
   result.mirrored_intrinsic_best = chosen != 0;
   result.orientation_score = c.test.orientation;
-  // Confidence: how clearly the chosen map's orientation beats its rivals that fit the
-  // distances about as well (its mirror above all).
-  double rival = c.test.orientation;
-  for (size_t i = 0; i < candidates.size(); ++i)
-    if (static_cast<int>(i) != chosen && candidates[i].test.residual <= 1.25 * c.test.residual)
-      rival = std::min(rival, candidates[i].test.orientation);
-  const double spread = std::abs(c.test.orientation) + std::abs(rival);
-  result.confidence = rival < c.test.orientation && spread > 0 ? (c.test.orientation - rival) / spread : 0.0;
+  result.hypotheses_tried = static_cast<int>(shortlist.size());
   for (size_t k = 0; k < c.s_cols.size(); ++k)
     result.base_pairs.emplace_back(source.base.vertices[c.s_cols[k]], target.base.vertices[c.t_cols[k]]);
   result.timings_ms["symmetry"] = ms_since(t);

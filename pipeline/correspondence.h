@@ -34,8 +34,11 @@ struct CorrespondenceOptions {
   double orientation_weight = 0.08;
   int orientation_pairs = 10;      // base-point pairs whose signed gradient angle is used
   int hypotheses = 4;              // intrinsic matchings tested for orientation (plus their mirrors)
-  // A hypothesis counts as orientation-preserving above this correlation.
-  double min_orientation = 0.0;
+  // Hypotheses whose distance fit is within this ratio of the best are tried by a short
+  // registration (`hypothesis_iterations` steps); at most `shortlist` of them.
+  double shortlist_residual_ratio = 1.5;
+  int shortlist = 4;
+  int hypothesis_iterations = 6;
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
   double symmetry_max_distortion = 0.05;
@@ -82,7 +85,8 @@ struct CorrespondenceResult {
   // intrinsically best alternative.
   bool mirrored_intrinsic_best = false;    // the intrinsically best match was rejected as mirrored
   double orientation_score = 0;            // in [-1, 1]: +1 orientation kept everywhere
-  double confidence = 0;                   // in [0, 1]
+  double confidence = 0;                   // in [0, 1]: 1 - (chosen alignment cost / best rival's)
+  int hypotheses_tried = 0;
   double embedding_residual = 0;
   double registration_residual = 0;        // mean closest-point distance after registration / sqrt(area)
   std::map<std::string, double> timings_ms;

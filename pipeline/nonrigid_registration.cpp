@@ -86,6 +86,12 @@ struct NodeFit {
 
 }  // namespace
 
+double RegistrationResult::alignment_cost() const {
+  if (residual.empty()) return 0.0;
+  // An unpaired vertex counts as one at the largest accepted distance (~0.08 sqrt(area)).
+  return residual.back() * paired.back() + 0.08 * (1.0 - paired.back());
+}
+
 RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Mesh& target,
                                      const Vertices& prior, const Eigen::VectorXd& prior_trust, double sqrt_area,
                                      const RegistrationOptions& options, const CancelToken* cancel) {
@@ -180,6 +186,7 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
       }
     }
     result.residual.push_back(paired ? residual / paired / sqrt_area : 0.0);
+    result.paired.push_back(static_cast<double>(paired) / std::max(1, n));
     const double pw = options.prior_weight * std::pow(0.5, it / std::max(options.prior_half_life, 1e-9));
     prior_weight = pw * prior_trust;
     fit({{&closest, &closest_weight}, {&prior, &prior_weight}});

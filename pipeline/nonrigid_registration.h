@@ -46,6 +46,10 @@ DeformationGraph deformation_graph(const Mesh& mesh, const FastMarching& geodesi
 struct RegistrationResult {
   Vertices deformed;                  // source vertices moved onto the target
   std::vector<double> residual;       // mean closest-point distance per iteration (x sqrt(area))
+  std::vector<double> paired;         // fraction of vertices with a compatible closest point, per iteration
+  // How well the surfaces ended up aligned (lower is better): the last residual plus a
+  // penalty for vertices left without a compatible target point.
+  double alignment_cost() const;
 };
 
 // prior_points: where each source vertex should go according to an initial map, trusted
