@@ -1,0 +1,348 @@
+#include "renderer.h"
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+namespace bsc::engine {
+namespace {
+
+// Texture units fixed for every program.
+constexpr int kColormapUnit = 1;
+constexpr int kBonesUnit = 2;
+// Per-instance layout of shaders/instanced.vert: a column-major model matrix and a colour.
+constexpr int kInstanceFloats = 16 + 3;
+constexpr GLuint kInstanceModelAttribute = 6, kInstanceColorAttribute = 10;
+
+struct ShapeGeometry {
+  std::vector<float> vertices;  // position, normal interleaved
+  std::vector<uint32_t> indices;
+};
+
+ShapeGeometry unit_sphere(int rings, int segments) {
+  ShapeGeometry g;
+  for (int r = 0; r <= rings; ++r) {
+    const float theta = static_cast<float>(M_PI) * r / rings;
+    for (int s = 0; s <= segments; ++s) {
+      const float phi = 2.0f * static_cast<float>(M_PI) * s / segments;
+      const glm::vec3 p(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+      g.vertices.insert(g.vertices.end(), {p.x, p.y, p.z, p.x, p.y, p.z});
+    }
+  }
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const uint32_t a = r * (segments + 1) + s, b = a + segments + 1;
+      g.indices.insert(g.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
+    }
+  return g;
+}
+
+// Side of the cylinder of radius 1 from z = 0 to z = 1 (the ends are covered by joints).
+ShapeGeometry unit_cylinder(int segments) {
+  ShapeGeometry g;
+  for (int s = 0; s <= segments; ++s) {
+    const float phi = 2.0f * static_cast<float>(M_PI) * s / segments;
+    const float x = std::cos(phi), y = std::sin(phi);
+    g.vertices.insert(g.vertices.end(), {x, y, 0.0f, x, y, 0.0f, x, y, 1.0f, x, y, 0.0f});
+  }
+  for (int s = 0; s < segments; ++s) {
+    const uint32_t a = 2 * s;
+    g.indices.insert(g.indices.end(), {a, a + 2, a + 1, a + 1, a + 2, a + 3});
+  }
+  return g;
+}
+
+void append_instance(std::vector<float>& data, const glm::mat4& model, const glm::vec3& color) {
+  const float* m = glm::value_ptr(model);
+  data.insert(data.end(), m, m + 16);
+  data.insert(data.end(), {color.r, color.g, color.b});
+}
+
+}  // namespace
+
+struct Renderer::InstancedShape {
+  GlObject vao{GlObjectKind::VertexArray};
+  GlObject vertices{GlObjectKind::Buffer}, indices{GlObjectKind::Buffer};
+  GlObject instances{GlObjectKind::Buffer};
+  int index_count = 0;
+
+  explicit InstancedShape(const ShapeGeometry& g) {
+    glBindVertexArray(vao.id());
+    upload_buffer(vertices, GL_ARRAY_BUFFER, g.vertices.size() * sizeof(float), g.vertices.data());
+    const GLsizei stride = 6 * sizeof(float);
+    glVertexAttribPointer(kPositionAttribute, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+    glEnableVertexAttribArray(kPositionAttribute);
+    glVertexAttribPointer(kNormalAttribute, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(kNormalAttribute);
+    upload_buffer(indices, GL_ELEMENT_ARRAY_BUFFER, g.indices.size() * sizeof(uint32_t), g.indices.data());
+    index_count = static_cast<int>(g.indices.size());
+    glBindBuffer(GL_ARRAY_BUFFER, instances.id());
+    const GLsizei instance_stride = kInstanceFloats * sizeof(float);
+    for (GLuint c = 0; c < 4; ++c) {
+      glVertexAttribPointer(kInstanceModelAttribute + c, 4, GL_FLOAT, GL_FALSE, instance_stride,
+                            reinterpret_cast<void*>(4 * c * sizeof(float)));
+      glEnableVertexAttribArray(kInstanceModelAttribute + c);
+      glVertexAttribDivisor(kInstanceModelAttribute + c, 1);
+    }
+    glVertexAttribPointer(kInstanceColorAttribute, 3, GL_FLOAT, GL_FALSE, instance_stride,
+                          reinterpret_cast<void*>(16 * sizeof(float)));
+    glEnableVertexAttribArray(kInstanceColorAttribute);
+    glVertexAttribDivisor(kInstanceColorAttribute, 1);
+    glBindVertexArray(0);
+  }
+};
+
+Renderer::Renderer()
+    : sphere_(std::make_unique<InstancedShape>(unit_sphere(10, 18))),
+      cylinder_(std::make_unique<InstancedShape>(unit_cylinder(14))) {
+  for (const ShaderProgram* p : {&mesh_program_, &instanced_program_, &points_program_}) {
+    p->use();
+    p->set("u_colormap", kColormapUnit);
+    p->set("u_bones", kBonesUnit);
+  }
+  glUseProgram(0);
+  for (Colormap map : all_colormaps()) {
+    std::vector<uint8_t> texels;
+    for (int i = 0; i < 256; ++i) {
+      const glm::vec3 c = sample_colormap(map, i / 255.0f);
+      for (int k = 0; k < 3; ++k) texels.push_back(static_cast<uint8_t>(std::lround(c[k] * 255.0f)));
+    }
+    GlObject texture(GlObjectKind::Texture);
+    glBindTexture(GL_TEXTURE_2D, texture.id());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, 256, 1, 0, GL_RGB, GL_UNSIGNED_BYTE, texels.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    colormap_textures_.push_back(std::move(texture));
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glBindVertexArray(lines_vao_.id());
+  glBindBuffer(GL_ARRAY_BUFFER, lines_buffer_.id());
+  const GLsizei stride = sizeof(LineVertex);
+  glVertexAttribPointer(kPositionAttribute, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+  glEnableVertexAttribArray(kPositionAttribute);
+  glVertexAttribPointer(kColorAttribute, 4, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(LineVertex, color)));
+  glEnableVertexAttribArray(kColorAttribute);
+  glBindVertexArray(0);
+  check_gl("creating the renderer");
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::begin_frame(const ViewParams& view, const Background& background) {
+  view_ = view;
+  glViewport(0, 0, view.viewport.x, view.viewport.y);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glDepthMask(GL_TRUE);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_DEPTH_TEST);
+  background_program_.use();
+  background_program_.set("u_top", background.top);
+  background_program_.set("u_bottom", background.bottom);
+  glBindVertexArray(empty_vao_.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+}
+
+void Renderer::begin_overlay() { glClear(GL_DEPTH_BUFFER_BIT); }
+
+void Renderer::set_color_uniforms(const ShaderProgram& program, ColorSource source,
+                                  const glm::vec3& color, const ScalarStyle& scalar) {
+  program.set("u_color_source", static_cast<int>(source));
+  program.set("u_color", color);
+  program.set("u_scalar_range", glm::vec2(scalar.min, scalar.max));
+  glActiveTexture(GL_TEXTURE0 + kColormapUnit);
+  glBindTexture(GL_TEXTURE_2D, colormap_textures_[static_cast<size_t>(scalar.colormap)].id());
+  glActiveTexture(GL_TEXTURE0);
+}
+
+void Renderer::draw_mesh(const GpuMesh& mesh, const MeshStyle& style) {
+  if (mesh.vertex_count() == 0 || mesh.triangle_count() == 0) return;
+  const ShaderProgram& p = mesh_program_;
+  p.use();
+  p.set("u_model", style.model);
+  p.set("u_view_projection", view_.view_projection());
+  p.set("u_eye", view_.eye);
+  const bool skinned = style.bones && mesh.has_skin() && mesh.max_joint() < style.bones->count();
+  p.set("u_skinned", skinned ? 1 : 0);
+  if (skinned) style.bones->bind(kBonesUnit);
+  ColorSource source = style.color_source;
+  if ((source == ColorSource::PerVertex && !mesh.has_colors()) ||
+      (source == ColorSource::Scalar && !mesh.has_scalars()))
+    source = ColorSource::Uniform;
+  mesh.bind();
+  const GLsizei count = 3 * mesh.triangle_count();
+  if (style.surface) {
+    set_color_uniforms(p, source, style.color, style.scalar);
+    p.set("u_lit", style.lit ? 1 : 0);
+    p.set("u_opacity", style.opacity);
+    if (style.opacity < 1.0f) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    }
+    if (style.wireframe) {
+      glEnable(GL_POLYGON_OFFSET_FILL);
+      glPolygonOffset(1.0f, 1.0f);
+    }
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glDisable(GL_BLEND);
+  }
+  if (style.wireframe) {
+    set_color_uniforms(p, ColorSource::Uniform, glm::vec3(style.wire_color), style.scalar);
+    p.set("u_lit", 0);
+    p.set("u_opacity", style.wire_color.a);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT, nullptr);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+  glBindVertexArray(0);
+}
+
+void Renderer::draw_points(const GpuMesh& points, const PointStyle& style) {
+  if (points.vertex_count() == 0) return;
+  const ShaderProgram& p = points_program_;
+  p.use();
+  p.set("u_model", style.model);
+  p.set("u_view_projection", view_.view_projection());
+  p.set("u_radius", style.radius);
+  p.set("u_pixels_per_unit", 0.5f * static_cast<float>(view_.viewport.y) * view_.projection[1][1]);
+  ColorSource source = style.color_source;
+  if ((source == ColorSource::PerVertex && !points.has_colors()) ||
+      (source == ColorSource::Scalar && !points.has_scalars()))
+    source = ColorSource::Uniform;
+  set_color_uniforms(p, source, style.color, style.scalar);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  points.bind();
+  glDrawArrays(GL_POINTS, 0, points.vertex_count());
+  glBindVertexArray(0);
+  glDisable(GL_PROGRAM_POINT_SIZE);
+}
+
+void Renderer::draw_instances(InstancedShape& shape, std::span<const float> data, int count) {
+  if (count == 0) return;
+  const ShaderProgram& p = instanced_program_;
+  p.use();
+  p.set("u_view_projection", view_.view_projection());
+  p.set("u_eye", view_.eye);
+  p.set("u_lit", 1);
+  p.set("u_opacity", 1.0f);
+  set_color_uniforms(p, ColorSource::PerVertex, glm::vec3(1.0f), ScalarStyle{});
+  glBindVertexArray(shape.vao.id());
+  upload_buffer(shape.instances, GL_ARRAY_BUFFER, data.size_bytes(), data.data(), GL_STREAM_DRAW);
+  glDrawElementsInstanced(GL_TRIANGLES, shape.index_count, GL_UNSIGNED_INT, nullptr, count);
+  glBindVertexArray(0);
+}
+
+void Renderer::draw_spheres(std::span<const SphereInstance> spheres) {
+  std::vector<float> data;
+  data.reserve(spheres.size() * kInstanceFloats);
+  for (const auto& s : spheres) {
+    const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1.0f), s.center), glm::vec3(s.radius));
+    append_instance(data, model, s.color);
+  }
+  draw_instances(*sphere_, data, static_cast<int>(spheres.size()));
+}
+
+void Renderer::draw_cylinders(std::span<const CylinderInstance> cylinders) {
+  std::vector<float> data;
+  data.reserve(cylinders.size() * kInstanceFloats);
+  int count = 0;
+  for (const auto& c : cylinders) {
+    const glm::vec3 axis = c.to - c.from;
+    const float length = glm::length(axis);
+    if (!(length > 0.0f)) continue;
+    const glm::vec3 z = axis / length;
+    const glm::vec3 helper = std::abs(z.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const glm::vec3 x = glm::normalize(glm::cross(helper, z));
+    const glm::vec3 y = glm::cross(z, x);
+    const glm::mat4 model(glm::vec4(x * c.radius, 0.0f), glm::vec4(y * c.radius, 0.0f),
+                          glm::vec4(axis, 0.0f), glm::vec4(c.from, 1.0f));
+    append_instance(data, model, c.color);
+    ++count;
+  }
+  draw_instances(*cylinder_, data, count);
+}
+
+void Renderer::draw_lines(std::span<const LineVertex> segments) {
+  if (segments.size() < 2) return;
+  lines_program_.use();
+  lines_program_.set("u_view_projection", view_.view_projection());
+  glBindVertexArray(lines_vao_.id());
+  upload_buffer(lines_buffer_, GL_ARRAY_BUFFER, segments.size_bytes(), segments.data(), GL_STREAM_DRAW);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(segments.size() / 2 * 2));
+  glDisable(GL_BLEND);
+  glBindVertexArray(0);
+}
+
+std::vector<float> Renderer::skinned_positions(const GpuMesh& mesh, const BoneTexture& bones) {
+  if (!feedback_program_) {
+    feedback_program_ = std::make_unique<ShaderProgram>("mesh.vert", "mesh.frag",
+                                                        std::vector<const char*>{"v_world_position"});
+    feedback_program_->use();
+    feedback_program_->set("u_colormap", kColormapUnit);
+    feedback_program_->set("u_bones", kBonesUnit);
+  }
+  const int n = mesh.vertex_count();
+  std::vector<float> out(3 * static_cast<size_t>(n));
+  if (n == 0) return out;
+  const ShaderProgram& p = *feedback_program_;
+  p.use();
+  p.set("u_model", glm::mat4(1.0f));
+  p.set("u_view_projection", glm::mat4(1.0f));
+  const bool skinned = mesh.has_skin() && mesh.max_joint() < bones.count();
+  p.set("u_skinned", skinned ? 1 : 0);
+  bones.bind(kBonesUnit);
+  // Drawing needs a complete framebuffer even with rasterisation off (a surfaceless
+  // context has none of its own).
+  GLint previous_framebuffer = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous_framebuffer);
+  if (!feedback_target_) feedback_target_ = std::make_unique<RenderTarget>(1, 1);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, feedback_target_->framebuffer());
+  GlObject captured(GlObjectKind::Buffer);
+  upload_buffer(captured, GL_TRANSFORM_FEEDBACK_BUFFER, out.size() * sizeof(float), nullptr, GL_STREAM_READ);
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, captured.id());
+  glEnable(GL_RASTERIZER_DISCARD);
+  mesh.bind();
+  glBeginTransformFeedback(GL_POINTS);
+  glDrawArrays(GL_POINTS, 0, n);
+  glEndTransformFeedback();
+  glBindVertexArray(0);
+  glDisable(GL_RASTERIZER_DISCARD);
+  glGetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0, static_cast<GLsizeiptr>(out.size() * sizeof(float)),
+                     out.data());
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
+  check_gl("capturing skinned positions");
+  return out;
+}
+
+void append_skeleton(std::span<const glm::vec3> joints, std::span<const int> parents,
+                     const SkeletonStyle& style, std::vector<SphereInstance>& spheres,
+                     std::vector<CylinderInstance>& cylinders) {
+  for (size_t j = 0; j < joints.size(); ++j) {
+    const bool selected = static_cast<int>(j) == style.selected;
+    spheres.push_back({joints[j], style.joint_radius * (selected ? 1.5f : 1.0f),
+                       selected ? style.selected_color : style.joint_color});
+    const int parent = j < parents.size() ? parents[j] : -1;
+    if (parent >= 0 && parent < static_cast<int>(joints.size()))
+      cylinders.push_back({joints[parent], joints[j], style.bone_radius, style.bone_color});
+  }
+}
+
+}  // namespace bsc::engine
