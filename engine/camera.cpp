@@ -7,13 +7,14 @@
 
 namespace bsc::engine {
 
-void OrbitCamera::frame(const glm::vec3& center, float radius, float aspect) {
+void OrbitCamera::frame(const glm::vec3& center, float radius, float aspect, const glm::vec2& region) {
   radius = radius > 0.0f ? radius : 1.0f;
-  const float fov_x = 2.0f * std::atan(std::tan(fov_y / 2.0f) * std::max(aspect, 1e-3f));
-  const float narrow = std::min(fov_y, fov_x);
+  const float tan_y = std::tan(fov_y / 2.0f) * std::clamp(region.y, 0.05f, 1.0f);
+  const float tan_x = std::tan(fov_y / 2.0f) * std::max(aspect, 1e-3f) * std::clamp(region.x, 0.05f, 1.0f);
+  const float narrow_half = std::atan(std::min(tan_x, tan_y));
   target = center;
   scene_radius = radius;
-  distance = radius / std::sin(narrow / 2.0f) * 1.05f;
+  distance = radius / std::sin(narrow_half) * 1.05f;
 }
 
 void OrbitCamera::orbit(float delta_yaw, float delta_pitch) {
@@ -50,7 +51,8 @@ ViewParams OrbitCamera::view(const glm::ivec2& viewport) const {
   const float reach = std::max(scene_radius, 1e-6f);
   const float near_plane = std::max(distance - 4.0f * reach, distance * 0.01f);
   const float far_plane = distance + 4.0f * reach;
-  v.projection = glm::perspective(fov_y, aspect, near_plane, far_plane);
+  v.projection = glm::translate(glm::mat4(1.0f), glm::vec3(lens_shift, 0.0f)) *
+                 glm::perspective(fov_y, aspect, near_plane, far_plane);
   return v;
 }
 

@@ -27,10 +27,14 @@ class OrbitCamera {
   float pitch = 0.25f;  // radians above the horizon, kept inside (-pi/2, pi/2)
   float fov_y = glm::radians(40.0f);
   float scene_radius = 1.0f;  // sets the near and far planes
+  // Moves the image in normalised device coordinates (x right, y up): centres the scene in
+  // the part of the viewport that panels leave free.
+  glm::vec2 lens_shift{0.0f};
 
   // Looks at the sphere from the current direction, from far enough that it fits the
-  // narrower of the two fields of view of a viewport with this aspect (width / height).
-  void frame(const glm::vec3& center, float radius, float aspect);
+  // narrower of the two fields of view of a viewport with this aspect (width / height), or
+  // of the share `region` of it (fractions of its width and height).
+  void frame(const glm::vec3& center, float radius, float aspect, const glm::vec2& region = {1, 1});
   void orbit(float delta_yaw, float delta_pitch);
   // Moves the target so the scene follows a cursor moved by `pixels` (x right, y down).
   void pan(const glm::vec2& pixels, const glm::ivec2& viewport);

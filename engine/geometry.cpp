@@ -1,5 +1,7 @@
 #include "geometry.h"
 
+#include <algorithm>
+
 namespace bsc::engine {
 
 void Bounds::add(const glm::vec3& p) {
@@ -57,6 +59,35 @@ std::vector<float> vertex_normals(std::span<const float> positions,
     for (int k = 0; k < 3; ++k) normals[3 * v + k] = normal[k];
   }
   return normals;
+}
+
+HiddenSide hidden_side(std::span<const float> positions, std::span<const uint32_t> triangles) {
+  if (triangles.empty()) return HiddenSide::None;
+  // Closed and consistently oriented: the directed edges (a, b) are exactly the reversed
+  // directed edges (b, a), each once.
+  std::vector<uint64_t> forward, backward;
+  forward.reserve(triangles.size());
+  backward.reserve(triangles.size());
+  for (size_t f = 0; f + 2 < triangles.size(); f += 3)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t a = triangles[f + k], b = triangles[f + (k + 1) % 3];
+      forward.push_back(a << 32 | b);
+      backward.push_back(b << 32 | a);
+    }
+  std::sort(forward.begin(), forward.end());
+  if (std::adjacent_find(forward.begin(), forward.end()) != forward.end()) return HiddenSide::None;
+  std::sort(backward.begin(), backward.end());
+  if (forward != backward) return HiddenSide::None;
+  // Orientation from the signed volume (divergence theorem).
+  double volume = 0;
+  auto at = [&](uint32_t v) {
+    return glm::dvec3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+  };
+  for (size_t f = 0; f + 2 < triangles.size(); f += 3)
+    volume += glm::dot(at(triangles[f]), glm::cross(at(triangles[f + 1]), at(triangles[f + 2])));
+  if (volume > 0) return HiddenSide::Back;
+  if (volume < 0) return HiddenSide::Front;
+  return HiddenSide::None;
 }
 
 }  // namespace bsc::engine

@@ -26,4 +26,11 @@ Bounds transformed(const Bounds& bounds, const glm::mat4& model);
 std::vector<float> vertex_normals(std::span<const float> positions,
                                   std::span<const uint32_t> triangles);
 
+// Which side of a triangle mesh's faces can never be seen, for back-face culling: a closed
+// surface whose faces agree on orientation (every edge used once each way) hides the back
+// of its faces when outward oriented, the front when inward. Otherwise none (open surfaces
+// and point sets are seen from both sides).
+enum class HiddenSide { None, Back, Front };
+HiddenSide hidden_side(std::span<const float> positions, std::span<const uint32_t> triangles);
+
 }  // namespace bsc::engine

@@ -37,6 +37,9 @@ void GpuMesh::set_geometry(std::span<const float> positions, std::span<const uin
   for (uint32_t v : triangles)
     if (v >= n) throw std::invalid_argument("triangles: vertex index " + std::to_string(v) + " out of range");
   const bool same_vertices = static_cast<int>(n) == vertex_count_;
+  // A sequence often keeps its connectivity from frame to frame: then so does the answer.
+  const bool same_triangles = same_vertices && triangles.size() == triangles_.size() &&
+                              std::equal(triangles.begin(), triangles.end(), triangles_.begin());
   vertex_count_ = static_cast<int>(n);
   triangle_count_ = static_cast<int>(triangles.size() / 3);
   triangles_.assign(triangles.begin(), triangles.end());
@@ -49,6 +52,7 @@ void GpuMesh::set_geometry(std::span<const float> positions, std::span<const uin
     set_skin({}, {});
   }
   set_positions(positions);
+  if (!same_triangles) hidden_side_ = engine::hidden_side(positions, triangles);
 }
 
 void GpuMesh::set_positions(std::span<const float> positions) {

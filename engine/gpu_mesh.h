@@ -42,6 +42,8 @@ class GpuMesh {
   // Largest joint index the skin refers to (-1 without skin).
   int max_joint() const { return max_joint_; }
   const Bounds& bounds() const { return bounds_; }
+  // Faces a draw may cull (see hidden_side), from the last set_geometry.
+  HiddenSide hidden_side() const { return hidden_side_; }
 
   void bind() const { glBindVertexArray(vao_.id()); }
 
@@ -58,6 +60,7 @@ class GpuMesh {
   int vertex_count_ = 0, triangle_count_ = 0, max_joint_ = -1;
   bool has_colors_ = false, has_scalars_ = false, has_skin_ = false;
   Bounds bounds_;
+  HiddenSide hidden_side_ = HiddenSide::None;
 };
 
 }  // namespace bsc::engine

@@ -7,6 +7,10 @@
 namespace bsc::engine {
 namespace {
 
+// The overlay owns the front sliver of the depth range: it is in front of everything drawn
+// before and still depth-sorted within itself, without clearing the depth buffer (a
+// full-screen clear in the middle of a frame is not free on a software rasteriser).
+constexpr double kOverlayDepth = 1.0 / 64.0;
 // Texture units fixed for every program.
 constexpr int kColormapUnit = 1;
 constexpr int kBonesUnit = 2;
@@ -94,8 +98,8 @@ struct Renderer::InstancedShape {
 };
 
 Renderer::Renderer()
-    : sphere_(std::make_unique<InstancedShape>(unit_sphere(10, 18))),
-      cylinder_(std::make_unique<InstancedShape>(unit_cylinder(14))) {
+    : sphere_(std::make_unique<InstancedShape>(unit_sphere(8, 14))),
+      cylinder_(std::make_unique<InstancedShape>(unit_cylinder(10))) {
   for (const ShaderProgram* p : {&mesh_program_, &instanced_program_, &points_program_}) {
     p->use();
     p->set("u_colormap", kColormapUnit);
@@ -141,18 +145,34 @@ void Renderer::begin_frame(const ViewParams& view, const Background& background)
   glDisable(GL_BLEND);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   glDepthMask(GL_TRUE);
+  glClearColor(background.bottom.r, background.bottom.g, background.bottom.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_DEPTH_TEST);
-  background_program_.use();
-  background_program_.set("u_top", background.top);
-  background_program_.set("u_bottom", background.bottom);
-  glBindVertexArray(empty_vao_.id());
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  // A plain colour is only the clear (a full-screen pass costs a software rasteriser
+  // about as much as a mesh).
+  if (background.top != background.bottom) {
+    background_program_.use();
+    background_program_.set("u_top", background.top);
+    background_program_.set("u_bottom", background.bottom);
+    glBindVertexArray(empty_vao_.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
+  glDepthRange(kOverlayDepth, 1.0);
 }
 
-void Renderer::begin_overlay() { glClear(GL_DEPTH_BUFFER_BIT); }
+void Renderer::begin_overlay() { glDepthRange(0.0, kOverlayDepth); }
+
+void Renderer::set_light_uniforms(const ShaderProgram& program) const {
+  // Camera-fixed lights: towards the eye, and a key light up and to the right of it.
+  const glm::mat3 camera_to_world = glm::transpose(glm::mat3(view_.view));
+  const glm::vec3 to_eye = glm::normalize(camera_to_world * glm::vec3(0, 0, 1));
+  const glm::vec3 key = glm::normalize(camera_to_world * glm::vec3(0.45f, 0.75f, 0.5f));
+  program.set("u_view_direction", to_eye);
+  program.set("u_key_direction", key);
+  program.set("u_half_direction", glm::normalize(to_eye + key));
+}
 
 void Renderer::set_color_uniforms(const ShaderProgram& program, ColorSource source,
                                   const glm::vec3& color, const ScalarStyle& scalar) {
@@ -170,7 +190,7 @@ void Renderer::draw_mesh(const GpuMesh& mesh, const MeshStyle& style) {
   p.use();
   p.set("u_model", style.model);
   p.set("u_view_projection", view_.view_projection());
-  p.set("u_eye", view_.eye);
+  set_light_uniforms(p);
   const bool skinned = style.bones && mesh.has_skin() && mesh.max_joint() < style.bones->count();
   p.set("u_skinned", skinned ? 1 : 0);
   if (skinned) style.bones->bind(kBonesUnit);
@@ -180,6 +200,13 @@ void Renderer::draw_mesh(const GpuMesh& mesh, const MeshStyle& style) {
     source = ColorSource::Uniform;
   mesh.bind();
   const GLsizei count = 3 * mesh.triangle_count();
+  // Faces that cannot be seen are not rasterised (halves the work of a closed surface).
+  if (mesh.hidden_side() != HiddenSide::None && style.opacity >= 1.0f) {
+    const bool mirrored = glm::determinant(glm::mat3(style.model)) < 0.0f;
+    const bool back = (mesh.hidden_side() == HiddenSide::Back) != mirrored;
+    glEnable(GL_CULL_FACE);
+    glCullFace(back ? GL_BACK : GL_FRONT);
+  }
   if (style.surface) {
     set_color_uniforms(p, source, style.color, style.scalar);
     p.set("u_lit", style.lit ? 1 : 0);
@@ -209,6 +236,7 @@ void Renderer::draw_mesh(const GpuMesh& mesh, const MeshStyle& style) {
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
   }
+  glDisable(GL_CULL_FACE);
   glBindVertexArray(0);
 }
 
@@ -237,7 +265,7 @@ void Renderer::draw_instances(InstancedShape& shape, std::span<const float> data
   const ShaderProgram& p = instanced_program_;
   p.use();
   p.set("u_view_projection", view_.view_projection());
-  p.set("u_eye", view_.eye);
+  set_light_uniforms(p);
   p.set("u_lit", 1);
   p.set("u_opacity", 1.0f);
   set_color_uniforms(p, ColorSource::PerVertex, glm::vec3(1.0f), ScalarStyle{});

@@ -85,8 +85,8 @@ class Renderer {
   void draw_cylinders(std::span<const CylinderInstance> cylinders);
   // Consecutive pairs of vertices are segments.
   void draw_lines(std::span<const LineVertex> segments);
-  // Starts a layer drawn over everything before it (clears depth only): a skeleton drawn
-  // after this is visible through the surface.
+  // Starts a layer drawn over everything before it (until the next begin_frame), depth-
+  // sorted within itself: a skeleton drawn after this is visible through the surface.
   void begin_overlay();
 
   // The skinned vertex positions exactly as shaders/mesh.vert computes them (transform
@@ -98,6 +98,7 @@ class Renderer {
   void set_color_uniforms(const ShaderProgram& program, ColorSource source, const glm::vec3& color,
                           const ScalarStyle& scalar);
   void draw_instances(InstancedShape& shape, std::span<const float> instance_data, int count);
+  void set_light_uniforms(const ShaderProgram& program) const;
 
   ViewParams view_;
   ShaderProgram mesh_program_{"mesh.vert", "mesh.frag"};

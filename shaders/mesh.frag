@@ -1,7 +1,8 @@
 #version 330 core
-// Two-sided Phong shading (a head light, a key light, a sky/ground ambient and a rim)
-// of a uniform colour, per-vertex colours or a scalar field through a colour map.
-in vec3 v_world_position;
+// Two-sided shading of a uniform colour, per-vertex colours or a scalar field through a
+// colour map: a head light, a key light above the camera, a sky/ground ambient, a Blinn
+// highlight and a rim. The lights are directions fixed to the camera (uniforms), which
+// keeps the per-fragment work small for a software rasteriser.
 in vec3 v_world_normal;
 in vec3 v_color;
 in float v_scalar;
@@ -11,7 +12,9 @@ uniform vec3 u_color;
 uniform sampler2D u_colormap;
 uniform vec2 u_scalar_range;
 uniform int u_lit;
-uniform vec3 u_eye;
+uniform vec3 u_view_direction;  // unit, towards the camera
+uniform vec3 u_key_direction;   // unit, towards the key light
+uniform vec3 u_half_direction;  // unit, between the two
 uniform float u_opacity;
 
 out vec4 frag_color;
@@ -34,13 +37,15 @@ void main() {
   }
   vec3 n = normalize(v_world_normal);
   if (!gl_FrontFacing) n = -n;
-  vec3 to_eye = normalize(u_eye - v_world_position);
-  vec3 key = normalize(to_eye + vec3(0.35, 0.6, 0.2));
-  float head = max(dot(n, to_eye), 0.0);
-  float diffuse = 0.55 * head + 0.3 * max(dot(n, key), 0.0);
-  float ambient = mix(0.12, 0.22, 0.5 + 0.5 * n.y);
-  float specular = 0.25 * pow(max(dot(n, normalize(key + to_eye)), 0.0), 48.0);
-  float rim = 0.18 * pow(1.0 - head, 3.0);
-  vec3 color = base * (ambient + diffuse) + vec3(specular + rim);
-  frag_color = vec4(color, u_opacity);
+  float head = max(dot(n, u_view_direction), 0.0);
+  float diffuse = 0.55 * head + 0.3 * max(dot(n, u_key_direction), 0.0);
+  float ambient = 0.17 + 0.05 * n.y;
+  float s = max(dot(n, u_half_direction), 0.0);
+  s *= s;
+  s *= s;
+  s *= s;
+  s *= s;  // s^16
+  float edge = 1.0 - head;
+  float rim = 0.18 * edge * edge * edge;
+  frag_color = vec4(base * (ambient + diffuse) + vec3(0.22 * s + rim), u_opacity);
 }
