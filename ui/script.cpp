@@ -16,7 +16,7 @@ const std::map<std::string, std::pair<int, int>>& grammar() {
       {"wait", {1, 1}},   {"wait-ready", {0, 1}},   {"wait-idle", {0, 0}},    {"run", {0, 0}},
       {"cancel", {0, 0}}, {"scrub", {1, 1}},        {"play", {0, 0}},         {"pause", {0, 0}},
       {"mode", {1, 1}},   {"color", {1, 1}},        {"select", {1, 1}},       {"expect-frame", {1, 1}},
-      {"expect-state", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}};
+      {"expect-state", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}, {"open", {1, 1000}}};
   return g;
 }
 
@@ -110,6 +110,9 @@ ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
         return Step::Continue;
       }
       continue;
+    } else if (c.name == "open") {
+      viewer.open_paths(c.args);  // what dropping these paths onto the window does
+      std::cout << "script: open" << (viewer.message().empty() ? "" : " failed: " + viewer.message()) << std::endl;
     } else if (c.name == "run") {
       viewer.run_pipeline();
       std::cout << "script: run" << std::endl;

@@ -5,6 +5,7 @@
 //   wait N             render N frames
 //   wait-ready [K]     until K frames (default: all) are processed (fails after 120 s)
 //   wait-idle          until the pipeline is idle; prints how long it took
+//   open PATH...       as if the paths were dropped onto the window
 //   run | cancel       start the pipeline again | cancel it
 //   scrub I            show frame I          play | pause
 //   mode M             target | skinned | side | overlay
