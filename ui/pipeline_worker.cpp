@@ -66,9 +66,17 @@ void PipelineWorker::start(RunRequest request) {
     if (cancel_) cancel_->cancel();
     cancel_ = std::make_shared<CancelToken>();
     ++generation_;
+    // From now on snapshots describe the new run (the old one can no longer publish).
+    const int count = static_cast<int>(request.frames.size());
+    frames_.assign(count, nullptr);
+    states_.assign(count, FrameState::Pending);
+    WorkerStatus s;
+    s.generation = generation_;
+    s.state = RunState::Running;
+    s.frames_total = count;
+    s.threads = std::max(1, std::min(frame_worker_count(request.job), std::max(count, 1)));
+    status_ = s;
     pending_ = std::move(request);
-    status_.generation = generation_;
-    status_.state = RunState::Running;
     ++version_;
   }
   wake_.notify_all();
@@ -154,19 +162,6 @@ void PipelineWorker::thread_main() {
 void PipelineWorker::run(const RunRequest& request, uint64_t generation, const CancelToken& cancel) {
   const int count = static_cast<int>(request.frames.size());
   const int threads = std::max(1, std::min(frame_worker_count(request.job), std::max(count, 1)));
-  {
-    std::lock_guard lock(mutex_);
-    if (!current(generation)) return;
-    frames_.assign(count, nullptr);
-    states_.assign(count, FrameState::Pending);
-    WorkerStatus s;
-    s.generation = generation;
-    s.state = RunState::Running;
-    s.frames_total = count;
-    s.threads = threads;
-    status_ = s;
-    ++version_;
-  }
   auto finish = [&](RunState state, const std::string& error, bool input_error) {
     std::lock_guard lock(mutex_);
     if (!current(generation)) return;  // a newer start() owns the status now
