@@ -56,10 +56,15 @@ int run_headless(const ViewerOptions& o, ViewerConfig config, ScriptRunner& scri
     if (const int code = wait_for_pipeline(viewer); code >= 0) return code;
     viewer.set_frame(o.frame);
     // A few frames so panels settle their automatic sizes before the capture.
-    for (int i = 0; i < 3; ++i) {
+    auto last = std::chrono::steady_clock::now();
+    double dt = 1.0 / 60.0;
+    for (int i = 0; i < 4; ++i) {
       surface.begin_frame();
-      render_frame(viewer, surface, layer, 1.0 / 60.0);
-      if (i < 2) surface.end_frame();
+      render_frame(viewer, surface, layer, dt);
+      if (i < 3) surface.end_frame();
+      const auto now = std::chrono::steady_clock::now();
+      dt = std::chrono::duration<double>(now - last).count();  // the stats show real render times
+      last = now;
     }
     const engine::Image image = surface.capture();
     surface.end_frame();

@@ -345,9 +345,10 @@ void Viewer::frame_camera(const glm::ivec2& viewport) {
 glm::vec4 Viewer::free_region(const glm::ivec2& viewport) const {
   const glm::vec2 size(static_cast<float>(viewport.x), static_cast<float>(viewport.y));
   if (!panels_drawn_) return {0.0f, 0.0f, size.x, size.y};
-  const float left = std::min(panel_width_, 0.5f * size.x);
-  const float bottom = std::min(timeline_height_, 0.4f * size.y);
-  return {left, 0.0f, size.x - left, size.y - bottom};
+  const float left = std::min(covered_left_, 0.45f * size.x);
+  const float right = std::min(covered_right_, 0.3f * size.x);
+  const float bottom = std::min(covered_bottom_, 0.4f * size.y);
+  return {left, 0.0f, size.x - left - right, size.y - bottom};
 }
 
 int Viewer::pick_joint(const glm::vec2& pixel, const glm::ivec2& viewport) const {

@@ -131,7 +131,8 @@ class Viewer {
   bool framed_ = false;
   glm::vec3 side_axis_{1.0f, 0.0f, 0.0f};  // side by side: preview at -axis of the target
   bool panels_drawn_ = false;  // this frame has panels: keep the scene clear of them
-  float panel_width_ = 0.0f, timeline_height_ = 0.0f;  // pixels covered, from the panels
+  // Framebuffer pixels the panels cover along each edge, measured from their windows.
+  float covered_left_ = 0.0f, covered_right_ = 0.0f, covered_bottom_ = 0.0f;
   int selected_joint_ = -1;
   std::string message_;  // last problem shown in the Load panel
 

@@ -18,6 +18,7 @@ namespace bsc::viewer {
 namespace {
 
 constexpr float kSideWidth = 340.0f;
+constexpr float kStatsWidth = 260.0f;
 constexpr float kTimelineHeight = 92.0f;
 constexpr float kMargin = 8.0f;
 
@@ -71,24 +72,38 @@ void colormap_legend(engine::Colormap map, float lo, float hi) {
 
 void Viewer::draw_panels(const glm::ivec2& viewport) {
   const ImGuiIO& io = ImGui::GetIO();
+  const float width = io.DisplaySize.x, height = io.DisplaySize.y;
   panels_drawn_ = true;
-  panel_width_ = (kSideWidth + 2 * kMargin) * io.DisplayFramebufferScale.x;
-  timeline_height_ = (kTimelineHeight + 2 * kMargin) * io.DisplayFramebufferScale.y;
-  const float height = io.DisplaySize.y;
+  covered_left_ = covered_right_ = covered_bottom_ = 0.0f;
+  // What a window docked at an edge covers, so the scene is framed in the rest.
+  auto measure = [&] {
+    if (ImGui::IsWindowCollapsed()) return;
+    const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    if (pos.x < width / 3.0f) covered_left_ = std::max(covered_left_, (pos.x + size.x + kMargin) * io.DisplayFramebufferScale.x);
+    if (pos.x + size.x > 2.0f * width / 3.0f && pos.y < height / 2.0f)
+      covered_right_ = std::max(covered_right_, (width - pos.x + kMargin) * io.DisplayFramebufferScale.x);
+  };
   ImGui::SetNextWindowPos(ImVec2(kMargin, kMargin), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(kSideWidth, height - kTimelineHeight - 3 * kMargin), ImGuiCond_FirstUseEver);
   if (ImGui::Begin("BSC Rig")) {
+    measure();
     if (ImGui::CollapsingHeader("Load", ImGuiTreeNodeFlags_DefaultOpen)) draw_load_panel();
     if (ImGui::CollapsingHeader("Pipeline", ImGuiTreeNodeFlags_DefaultOpen)) draw_pipeline_panel();
     if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) draw_view_panel();
     if (ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) draw_export_panel();
   }
   ImGui::End();
-  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 300.0f - kMargin, kMargin), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(300.0f, 0.0f), ImVec2(300.0f, 1e4f));
-  if (ImGui::Begin("Stats", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) draw_stats_panel();
+  ImGui::SetNextWindowPos(ImVec2(width - kStatsWidth - kMargin, kMargin), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(kStatsWidth, 0.0f), ImVec2(kStatsWidth, 1e4f));
+  // Small windows start with the statistics folded away to leave room for the scene.
+  ImGui::SetNextWindowCollapsed(width < 1100.0f, ImGuiCond_FirstUseEver);
+  if (ImGui::Begin("Stats", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    measure();
+    draw_stats_panel();
+  }
   ImGui::End();
   draw_timeline(viewport);
+  covered_bottom_ = (kTimelineHeight + 2 * kMargin) * io.DisplayFramebufferScale.y;
   handle_view_input(viewport);
 }
 
