@@ -92,6 +92,26 @@ TEST(EngineGeometry, BoundsAndAreaWeightedNormals) {
   EXPECT_EQ(moved.min, glm::vec3(1, 0, 0));
 }
 
+TEST(EngineGeometry, OnlyClosedConsistentSurfacesHideASide) {
+  // A tetrahedron, outward oriented.
+  const std::vector<float> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::vector<uint32_t> outward = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  EXPECT_EQ(hidden_side(p, outward), HiddenSide::Back);
+  std::vector<uint32_t> inward = outward;
+  for (size_t f = 0; f < inward.size(); f += 3) std::swap(inward[f + 1], inward[f + 2]);
+  EXPECT_EQ(hidden_side(p, inward), HiddenSide::Front);
+  // One face flipped: inconsistent; one face missing: open; a point set: nothing to hide.
+  std::vector<uint32_t> flipped = outward;
+  std::swap(flipped[1], flipped[2]);
+  EXPECT_EQ(hidden_side(p, flipped), HiddenSide::None);
+  EXPECT_EQ(hidden_side(p, std::span(outward).first(9)), HiddenSide::None);
+  EXPECT_EQ(hidden_side(p, {}), HiddenSide::None);
+  // A face used twice (a closed-looking but non-manifold surface) is not trusted either.
+  std::vector<uint32_t> doubled = outward;
+  doubled.insert(doubled.end(), outward.begin(), outward.end());
+  EXPECT_EQ(hidden_side(p, doubled), HiddenSide::None);
+}
+
 TEST(EngineColormap, ViridisEndpointsAndMonotoneLightness) {
   const glm::vec3 low = sample_colormap(Colormap::Viridis, 0.0f);
   const glm::vec3 high = sample_colormap(Colormap::Viridis, 1.0f);

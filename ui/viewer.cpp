@@ -351,14 +351,19 @@ glm::vec4 Viewer::free_region(const glm::ivec2& viewport) const {
   return {left, 0.0f, size.x - left - right, size.y - bottom};
 }
 
+float Viewer::scene_scale(const Layout& l) const {
+  return source_mesh_ ? 2.0f * source_mesh_->bounds().radius() : 2.0f * l.bounds.radius();
+}
+
+float Viewer::joint_radius() const { return 0.012f * scene_scale(layout()) * settings_.joint_scale; }
+
 int Viewer::pick_joint(const glm::vec2& pixel, const glm::ivec2& viewport) const {
   const Layout l = layout();
   const auto sets = visible_joints(l);
   std::vector<glm::vec3> centres;
   for (const auto& s : sets) centres.insert(centres.end(), s.positions.begin(), s.positions.end());
   if (centres.empty() || !source_mesh_) return -1;
-  const float radius = 0.012f * 2.0f * source_mesh_->bounds().radius() * settings_.joint_scale * 1.5f;
-  const std::vector<float> radii = {radius};
+  const std::vector<float> radii = {1.5f * joint_radius()};  // a little easier to hit than to see
   const int hit = engine::pick_sphere(camera_.ray(pixel, viewport), centres, radii);
   return hit < 0 ? -1 : hit % static_cast<int>(sets.front().positions.size());
 }
@@ -373,7 +378,7 @@ void Viewer::render_scene(const glm::ivec2& viewport) {
   const engine::ViewParams view = camera_.view(viewport);
   renderer_->begin_frame(view, engine::Background{});
   if (settings_.grid && !l.bounds.empty) renderer_->draw_lines(ground_grid(l.bounds));
-  const float scale = source_mesh_ ? 2.0f * source_mesh_->bounds().radius() : 2.0f * l.bounds.radius();
+  const float scale = scene_scale(l);
 
   if (l.target) {
     if (target_mesh_->triangle_count() == 0) {
@@ -416,7 +421,7 @@ void Viewer::render_scene(const glm::ivec2& viewport) {
   std::vector<engine::SphereInstance> spheres;
   std::vector<engine::CylinderInstance> cylinders;
   engine::SkeletonStyle skeleton_style;
-  skeleton_style.joint_radius = 0.012f * scale * settings_.joint_scale;
+  skeleton_style.joint_radius = joint_radius();
   skeleton_style.bone_radius = 0.45f * skeleton_style.joint_radius;
   skeleton_style.selected = selected_joint_;
   if (settings_.skeleton)

@@ -93,6 +93,8 @@ class Viewer {
   void update_pose();
   Layout layout() const;
   engine::Bounds posed_preview_bounds() const;
+  float scene_scale(const Layout& layout) const;  // the source's size (world units)
+  float joint_radius() const;
   // Pixels of the viewport not under panels: x, y (top left), width, height.
   glm::vec4 free_region(const glm::ivec2& viewport) const;
   std::vector<Joints> visible_joints(const Layout& layout) const;
