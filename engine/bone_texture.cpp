@@ -20,7 +20,8 @@ void BoneTexture::set(std::span<const glm::mat4> skinning) {
       for (int c = 0; c < 4; ++c) rows.push_back(m[c][r]);  // glm is column-major
   count_ = static_cast<int>(skinning.size());
   if (rows.empty()) rows.assign({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0});
-  upload_buffer(buffer_, GL_TEXTURE_BUFFER, rows.size() * sizeof(float), rows.data(), GL_DYNAMIC_DRAW);
+  upload_buffer(buffer_, GL_TEXTURE_BUFFER, rows.size() * sizeof(float), rows.data(),
+                GL_DYNAMIC_DRAW);
   // Re-attach: the storage was reallocated.
   glBindTexture(GL_TEXTURE_BUFFER, texture_.id());
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, buffer_.id());

@@ -7,10 +7,12 @@
 
 namespace bsc::engine {
 
-void OrbitCamera::frame(const glm::vec3& center, float radius, float aspect, const glm::vec2& region) {
+void OrbitCamera::frame(const glm::vec3& center, float radius, float aspect,
+                        const glm::vec2& region) {
   radius = radius > 0.0f ? radius : 1.0f;
   const float tan_y = std::tan(fov_y / 2.0f) * std::clamp(region.y, 0.05f, 1.0f);
-  const float tan_x = std::tan(fov_y / 2.0f) * std::max(aspect, 1e-3f) * std::clamp(region.x, 0.05f, 1.0f);
+  const float tan_x =
+      std::tan(fov_y / 2.0f) * std::max(aspect, 1e-3f) * std::clamp(region.x, 0.05f, 1.0f);
   const float narrow_half = std::atan(std::min(tan_x, tan_y));
   target = center;
   scene_radius = radius;
@@ -33,7 +35,8 @@ void OrbitCamera::pan(const glm::vec2& pixels, const glm::ivec2& viewport) {
 }
 
 void OrbitCamera::zoom(float factor) {
-  if (factor > 0.0f) distance = std::clamp(distance * factor, 1e-4f * scene_radius, 1e3f * scene_radius);
+  if (factor > 0.0f)
+    distance = std::clamp(distance * factor, 1e-4f * scene_radius, 1e3f * scene_radius);
 }
 
 glm::vec3 OrbitCamera::eye() const {

@@ -43,7 +43,9 @@ std::vector<float> vertex_normals(std::span<const float> positions,
                                   std::span<const uint32_t> triangles) {
   std::vector<float> normals(positions.size(), 0.0f);
   const size_t n = positions.size() / 3;
-  auto at = [&](uint32_t v) { return glm::vec3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]); };
+  auto at = [&](uint32_t v) {
+    return glm::vec3(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+  };
   for (size_t f = 0; f + 2 < triangles.size(); f += 3) {
     const uint32_t a = triangles[f], b = triangles[f + 1], c = triangles[f + 2];
     if (a >= n || b >= n || c >= n) continue;

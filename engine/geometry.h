@@ -13,7 +13,9 @@ struct Bounds {
   glm::vec3 max{0.0f};
   bool empty = true;
   glm::vec3 center() const { return (min + max) * 0.5f; }
-  float radius() const { return empty ? 0.0f : glm::length(max - min) * 0.5f; }  // of the box's sphere
+  float radius() const {
+    return empty ? 0.0f : glm::length(max - min) * 0.5f;
+  }  // of the box's sphere
   void add(const glm::vec3& p);
   void add(const Bounds& other);
 };

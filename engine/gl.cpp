@@ -17,8 +17,8 @@ void load_gl(GlProcLoader loader) {
   if (version == 0) throw GlError("could not load the OpenGL entry points");
   const int major = GLAD_VERSION_MAJOR(version), minor = GLAD_VERSION_MINOR(version);
   if (major < 3 || (major == 3 && minor < 3))
-    throw GlError("OpenGL 3.3 core is required, the context offers " + std::to_string(major) +
-                  "." + std::to_string(minor));
+    throw GlError("OpenGL 3.3 core is required, the context offers " + std::to_string(major) + "." +
+                  std::to_string(minor));
 }
 
 GlInfo gl_info() {

@@ -35,7 +35,8 @@ void GpuMesh::set_geometry(std::span<const float> positions, std::span<const uin
   if (triangles.size() % 3 != 0) throw std::invalid_argument("triangles: not 3 indices per face");
   const size_t n = positions.size() / 3;
   for (uint32_t v : triangles)
-    if (v >= n) throw std::invalid_argument("triangles: vertex index " + std::to_string(v) + " out of range");
+    if (v >= n)
+      throw std::invalid_argument("triangles: vertex index " + std::to_string(v) + " out of range");
   const bool same_vertices = static_cast<int>(n) == vertex_count_;
   // A sequence often keeps its connectivity from frame to frame: then so does the answer.
   const bool same_triangles = same_vertices && triangles.size() == triangles_.size() &&
@@ -44,7 +45,8 @@ void GpuMesh::set_geometry(std::span<const float> positions, std::span<const uin
   triangle_count_ = static_cast<int>(triangles.size() / 3);
   triangles_.assign(triangles.begin(), triangles.end());
   bind();
-  upload_buffer(indices_, GL_ELEMENT_ARRAY_BUFFER, triangles.size() * sizeof(uint32_t), triangles.data());
+  upload_buffer(indices_, GL_ELEMENT_ARRAY_BUFFER, triangles.size() * sizeof(uint32_t),
+                triangles.data());
   glBindVertexArray(0);
   if (!same_vertices) {
     set_colors({});
@@ -57,10 +59,12 @@ void GpuMesh::set_geometry(std::span<const float> positions, std::span<const uin
 
 void GpuMesh::set_positions(std::span<const float> positions) {
   require(positions.size(), 3, "positions");
-  upload_buffer(positions_, GL_ARRAY_BUFFER, positions.size_bytes(), positions.data(), GL_DYNAMIC_DRAW);
+  upload_buffer(positions_, GL_ARRAY_BUFFER, positions.size_bytes(), positions.data(),
+                GL_DYNAMIC_DRAW);
   enable(kPositionAttribute, positions_, 3, false);
   const std::vector<float> normals = vertex_normals(positions, triangles_);
-  upload_buffer(normals_, GL_ARRAY_BUFFER, normals.size() * sizeof(float), normals.data(), GL_DYNAMIC_DRAW);
+  upload_buffer(normals_, GL_ARRAY_BUFFER, normals.size() * sizeof(float), normals.data(),
+                GL_DYNAMIC_DRAW);
   enable(kNormalAttribute, normals_, 3, false);
   bounds_ = bounds_of(positions);
 }

@@ -29,8 +29,8 @@ class GpuMesh {
   void set_geometry(std::span<const float> positions, std::span<const uint32_t> triangles);
   // New positions for the same vertices and triangles (e.g. the next pose).
   void set_positions(std::span<const float> positions);
-  void set_colors(std::span<const float> rgb);       // 3 per vertex in [0, 1]; empty removes
-  void set_scalars(std::span<const float> values);   // 1 per vertex; empty removes
+  void set_colors(std::span<const float> rgb);      // 3 per vertex in [0, 1]; empty removes
+  void set_scalars(std::span<const float> values);  // 1 per vertex; empty removes
   // Four (joint, weight) influences per vertex for GPU skinning; empty removes.
   void set_skin(std::span<const int32_t> joints, std::span<const float> weights);
 

@@ -44,9 +44,9 @@ std::string encode_png(const Image& image) {
 Image decode_image(const std::string& bytes) {
   Image image;
   int channels = 0;
-  unsigned char* data =
-      stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
-                            static_cast<int>(bytes.size()), &image.width, &image.height, &channels, 4);
+  unsigned char* data = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              static_cast<int>(bytes.size()), &image.width,
+                                              &image.height, &channels, 4);
   if (!data) return {};
   image.rgba.assign(data, data + static_cast<size_t>(image.width) * image.height * 4);
   stbi_image_free(data);

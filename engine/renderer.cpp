@@ -29,7 +29,8 @@ ShapeGeometry unit_sphere(int rings, int segments) {
     const float theta = static_cast<float>(M_PI) * r / rings;
     for (int s = 0; s <= segments; ++s) {
       const float phi = 2.0f * static_cast<float>(M_PI) * s / segments;
-      const glm::vec3 p(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+      const glm::vec3 p(std::sin(theta) * std::cos(phi), std::cos(theta),
+                        std::sin(theta) * std::sin(phi));
       g.vertices.insert(g.vertices.end(), {p.x, p.y, p.z, p.x, p.y, p.z});
     }
   }
@@ -79,7 +80,8 @@ struct Renderer::InstancedShape {
     glVertexAttribPointer(kNormalAttribute, 3, GL_FLOAT, GL_FALSE, stride,
                           reinterpret_cast<void*>(3 * sizeof(float)));
     glEnableVertexAttribArray(kNormalAttribute);
-    upload_buffer(indices, GL_ELEMENT_ARRAY_BUFFER, g.indices.size() * sizeof(uint32_t), g.indices.data());
+    upload_buffer(indices, GL_ELEMENT_ARRAY_BUFFER, g.indices.size() * sizeof(uint32_t),
+                  g.indices.data());
     index_count = static_cast<int>(g.indices.size());
     glBindBuffer(GL_ARRAY_BUFFER, instances.id());
     const GLsizei instance_stride = kInstanceFloats * sizeof(float);
@@ -110,7 +112,8 @@ Renderer::Renderer()
     std::vector<uint8_t> texels;
     for (int i = 0; i < 256; ++i) {
       const glm::vec3 c = sample_colormap(map, i / 255.0f);
-      for (int k = 0; k < 3; ++k) texels.push_back(static_cast<uint8_t>(std::lround(c[k] * 255.0f)));
+      for (int k = 0; k < 3; ++k)
+        texels.push_back(static_cast<uint8_t>(std::lround(c[k] * 255.0f)));
     }
     GlObject texture(GlObjectKind::Texture);
     glBindTexture(GL_TEXTURE_2D, texture.id());
@@ -279,7 +282,8 @@ void Renderer::draw_spheres(std::span<const SphereInstance> spheres) {
   std::vector<float> data;
   data.reserve(spheres.size() * kInstanceFloats);
   for (const auto& s : spheres) {
-    const glm::mat4 model = glm::scale(glm::translate(glm::mat4(1.0f), s.center), glm::vec3(s.radius));
+    const glm::mat4 model =
+        glm::scale(glm::translate(glm::mat4(1.0f), s.center), glm::vec3(s.radius));
     append_instance(data, model, s.color);
   }
   draw_instances(*sphere_, data, static_cast<int>(spheres.size()));
@@ -310,7 +314,8 @@ void Renderer::draw_lines(std::span<const LineVertex> segments) {
   lines_program_.use();
   lines_program_.set("u_view_projection", view_.view_projection());
   glBindVertexArray(lines_vao_.id());
-  upload_buffer(lines_buffer_, GL_ARRAY_BUFFER, segments.size_bytes(), segments.data(), GL_STREAM_DRAW);
+  upload_buffer(lines_buffer_, GL_ARRAY_BUFFER, segments.size_bytes(), segments.data(),
+                GL_STREAM_DRAW);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(segments.size() / 2 * 2));
@@ -320,8 +325,8 @@ void Renderer::draw_lines(std::span<const LineVertex> segments) {
 
 std::vector<float> Renderer::skinned_positions(const GpuMesh& mesh, const BoneTexture& bones) {
   if (!feedback_program_) {
-    feedback_program_ = std::make_unique<ShaderProgram>("mesh.vert", "mesh.frag",
-                                                        std::vector<const char*>{"v_world_position"});
+    feedback_program_ = std::make_unique<ShaderProgram>(
+        "mesh.vert", "mesh.frag", std::vector<const char*>{"v_world_position"});
     feedback_program_->use();
     feedback_program_->set("u_colormap", kColormapUnit);
     feedback_program_->set("u_bones", kBonesUnit);
@@ -343,7 +348,8 @@ std::vector<float> Renderer::skinned_positions(const GpuMesh& mesh, const BoneTe
   if (!feedback_target_) feedback_target_ = std::make_unique<RenderTarget>(1, 1);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, feedback_target_->framebuffer());
   GlObject captured(GlObjectKind::Buffer);
-  upload_buffer(captured, GL_TRANSFORM_FEEDBACK_BUFFER, out.size() * sizeof(float), nullptr, GL_STREAM_READ);
+  upload_buffer(captured, GL_TRANSFORM_FEEDBACK_BUFFER, out.size() * sizeof(float), nullptr,
+                GL_STREAM_READ);
   glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, captured.id());
   glEnable(GL_RASTERIZER_DISCARD);
   mesh.bind();
@@ -352,8 +358,8 @@ std::vector<float> Renderer::skinned_positions(const GpuMesh& mesh, const BoneTe
   glEndTransformFeedback();
   glBindVertexArray(0);
   glDisable(GL_RASTERIZER_DISCARD);
-  glGetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0, static_cast<GLsizeiptr>(out.size() * sizeof(float)),
-                     out.data());
+  glGetBufferSubData(GL_TRANSFORM_FEEDBACK_BUFFER, 0,
+                     static_cast<GLsizeiptr>(out.size() * sizeof(float)), out.data());
   glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(previous_framebuffer));
   check_gl("capturing skinned positions");

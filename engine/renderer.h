@@ -31,8 +31,8 @@ struct ScalarStyle {
 
 struct MeshStyle {
   glm::mat4 model{1.0f};
-  bool surface = true;     // filled, shaded triangles
-  bool lit = true;         // false: flat colour (exact, for masks and checks)
+  bool surface = true;  // filled, shaded triangles
+  bool lit = true;      // false: flat colour (exact, for masks and checks)
   ColorSource color_source = ColorSource::Uniform;  // falls back to Uniform when absent
   glm::vec3 color{0.72f, 0.74f, 0.78f};
   ScalarStyle scalar;

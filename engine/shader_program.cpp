@@ -81,7 +81,8 @@ ShaderProgram::~ShaderProgram() {
 
 GLint ShaderProgram::uniform(const char* name) const {
   auto it = locations_.find(name);
-  if (it == locations_.end()) it = locations_.emplace(name, glGetUniformLocation(program_, name)).first;
+  if (it == locations_.end())
+    it = locations_.emplace(name, glGetUniformLocation(program_, name)).first;
   return it->second;
 }
 

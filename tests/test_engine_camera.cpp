@@ -86,7 +86,7 @@ TEST(EngineGeometry, BoundsAndAreaWeightedNormals) {
   EXPECT_EQ(b.min, glm::vec3(0, 0, 0));
   EXPECT_EQ(b.max, glm::vec3(1, 1, 2));
   const auto n = vertex_normals(positions, triangles);
-  EXPECT_FLOAT_EQ(n[2], 1.0f);        // +z for a counter-clockwise triangle in the xy plane
+  EXPECT_FLOAT_EQ(n[2], 1.0f);  // +z for a counter-clockwise triangle in the xy plane
   EXPECT_FLOAT_EQ(n[9] + n[10] + n[11], 0.0f);  // a vertex in no triangle
   const Bounds moved = transformed(b, glm::translate(glm::mat4(1.0f), glm::vec3(1, 0, 0)));
   EXPECT_EQ(moved.min, glm::vec3(1, 0, 0));

@@ -258,7 +258,8 @@ TEST_P(EngineRender, MultisampledTargetResolvesOnRead) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Apis, EngineRender,
-                         ::testing::Values(HeadlessApi::Auto, HeadlessApi::Egl, HeadlessApi::OSMesa),
+                         ::testing::Values(HeadlessApi::Auto, HeadlessApi::Egl,
+                                           HeadlessApi::OSMesa),
                          [](const auto& info) {
                            switch (info.param) {
                              case HeadlessApi::Egl:

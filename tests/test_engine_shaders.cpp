@@ -22,7 +22,8 @@ TEST(EngineShaders, EveryShaderFileIsEmbedded) {
   for (auto name : names) {
     const auto source = find_shader_source(name);
     ASSERT_TRUE(source);
-    EXPECT_EQ(source->rfind("#version 330 core", 0), 0u) << name << " must start with #version 330 core";
+    EXPECT_EQ(source->rfind("#version 330 core", 0), 0u)
+        << name << " must start with #version 330 core";
   }
   EXPECT_FALSE(find_shader_source("missing.frag"));
 }

@@ -11,7 +11,8 @@
 namespace bsc {
 namespace {
 
-test::CommandResult run_viewer(const std::vector<std::string>& arguments, int timeout_seconds = 300) {
+test::CommandResult run_viewer(const std::vector<std::string>& arguments,
+                               int timeout_seconds = 300) {
   std::string command = std::string("'") + BSC_VIEWER_PATH + "'";
   for (const auto& a : arguments) command += " '" + a + "'";
   return test::run_command(command, timeout_seconds);
@@ -21,12 +22,14 @@ engine::Image read_png(const std::filesystem::path& path) {
   return engine::decode_image(test::read_text(path));
 }
 
-int differing_pixels(const engine::Image& image, std::array<uint8_t, 4> colour, int x0, int y0, int x1, int y1) {
+int differing_pixels(const engine::Image& image, std::array<uint8_t, 4> colour, int x0, int y0,
+                     int x1, int y1) {
   int count = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       const auto p = image.pixel(x, y);
-      if (std::abs(p[0] - colour[0]) + std::abs(p[1] - colour[1]) + std::abs(p[2] - colour[2]) > 12) ++count;
+      if (std::abs(p[0] - colour[0]) + std::abs(p[1] - colour[1]) + std::abs(p[2] - colour[2]) > 12)
+        ++count;
     }
   return count;
 }
@@ -34,7 +37,8 @@ int differing_pixels(const engine::Image& image, std::array<uint8_t, 4> colour, 
 TEST(ViewerCli, BadInputExitsTwoWithAMessage) {
   test::TempDir dir;
   const auto missing = (dir / "missing.obj").string();
-  auto r = run_viewer({"--headless", "--screenshot", (dir / "x.png").string(), "--source", missing});
+  auto r =
+      run_viewer({"--headless", "--screenshot", (dir / "x.png").string(), "--source", missing});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
@@ -44,7 +48,8 @@ TEST(ViewerCli, BadInputExitsTwoWithAMessage) {
 
   const auto garbage = dir / "garbage.obj";
   test::write_text(garbage, "not a mesh at all\n");
-  r = run_viewer({"--headless", "--screenshot", (dir / "x.png").string(), "--source", garbage.string()});
+  r = run_viewer(
+      {"--headless", "--screenshot", (dir / "x.png").string(), "--source", garbage.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(garbage.string()), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
@@ -53,7 +58,8 @@ TEST(ViewerCli, BadInputExitsTwoWithAMessage) {
   EXPECT_EQ(run_viewer({"--headless", "--bench", "2", "--size", "12by12"}).exit_code, 2);
   EXPECT_EQ(run_viewer({"--headless", "--script", "fly 3"}).exit_code, 2);
   EXPECT_EQ(run_viewer({"--headless", "--bench", "2", "--frame", "999"}).exit_code, 2);
-  r = run_viewer({"--headless", "--screenshot", "/no/such/dir/x.png", "--no-ui", "--size", "64x64"});
+  r = run_viewer(
+      {"--headless", "--screenshot", "/no/such/dir/x.png", "--no-ui", "--size", "64x64"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(run_viewer({"--help"}).exit_code, 0);
 }
@@ -61,7 +67,8 @@ TEST(ViewerCli, BadInputExitsTwoWithAMessage) {
 TEST(ViewerCli, HeadlessScreenshotOfTheDefaultSequenceShowsSceneAndPanels) {
   test::TempDir dir;
   const auto with_ui = dir / "ui.png", without_ui = dir / "scene.png";
-  auto r = run_viewer({"--headless", "--screenshot", with_ui.string(), "--size", "800x450", "--frame", "5"});
+  auto r = run_viewer(
+      {"--headless", "--screenshot", with_ui.string(), "--size", "800x450", "--frame", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = run_viewer({"--headless", "--screenshot", without_ui.string(), "--size", "800x450", "--no-ui",
                   "--headless-api", "osmesa"});
@@ -84,16 +91,18 @@ TEST(ViewerCli, HeadlessScreenshotOfTheDefaultSequenceShowsSceneAndPanels) {
 TEST(ViewerCli, BenchPrintsMedianAndP99) {
   const auto r = run_viewer({"--headless", "--bench", "12", "--size", "320x180", "--threads", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(std::regex_match(r.out, std::regex(R"(median \d+\.\d ms  p99 \d+\.\d ms\n)"))) << r.out;
+  EXPECT_TRUE(std::regex_match(r.out, std::regex(R"(median \d+\.\d ms  p99 \d+\.\d ms\n)")))
+      << r.out;
 }
 
 TEST(ViewerCli, HeadlessScriptScrubsAndCancels) {
   test::TempDir dir;
   const auto shot = dir / "scripted.png";
-  const auto r = run_viewer({"--headless", "--size", "320x180", "--script",
-                             "wait-ready; scrub 7; wait 2; expect-frame 7; mode overlay; color correspondence; "
-                             "run; cancel; wait-idle; expect-state cancelled; screenshot " + shot.string() +
-                                 "; wait 1; quit"});
+  const auto r = run_viewer(
+      {"--headless", "--size", "320x180", "--script",
+       "wait-ready; scrub 7; wait 2; expect-frame 7; mode overlay; color correspondence; "
+       "run; cancel; wait-idle; expect-state cancelled; screenshot " +
+           shot.string() + "; wait 1; quit"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("script: frame 7 on screen"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("script: pipeline cancelled"), std::string::npos) << r.out;
@@ -104,9 +113,10 @@ TEST(ViewerCli, CraneScreenshotWithPanels) {
   BSC_REQUIRE_SHARED(crane, "vlasic-crane");
   test::TempDir dir;
   const auto shot = dir / "crane.png";
-  const auto r = run_viewer({"--headless", "--source", (crane / "mesh_0000.obj").string(), "--frames",
-                             (crane / "mesh_00[0-2]?.obj").string(), "--frame", "20", "--synthetic-rig", "24",
-                             "--screenshot", shot.string(), "--size", "640x360"});
+  const auto r =
+      run_viewer({"--headless", "--source", (crane / "mesh_0000.obj").string(), "--frames",
+                  (crane / "mesh_00[0-2]?.obj").string(), "--frame", "20", "--synthetic-rig", "24",
+                  "--screenshot", shot.string(), "--size", "640x360"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const engine::Image image = read_png(shot);
   ASSERT_EQ(image.width, 640);

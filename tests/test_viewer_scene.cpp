@@ -21,7 +21,8 @@ TEST(ViewerScene, SkinningMatricesReproduceTheRigsSkinning) {
   rig.skeleton.joints = {{"a", -1, {0, 0, 0}}, {"b", 0, {0, 0.6, 0}}};
   const int n = rig.bind_mesh.num_vertices();
   rig.weights.joints = Eigen::Matrix<int, Eigen::Dynamic, kMaxInfluences>::Zero(n, kMaxInfluences);
-  rig.weights.weights = Eigen::Matrix<double, Eigen::Dynamic, kMaxInfluences>::Zero(n, kMaxInfluences);
+  rig.weights.weights =
+      Eigen::Matrix<double, Eigen::Dynamic, kMaxInfluences>::Zero(n, kMaxInfluences);
   for (int i = 0; i < n; ++i) {
     const double t = std::clamp(rig.bind_mesh.V(i, 1), 0.0, 1.0);
     rig.weights.joints(i, 1) = 1;
@@ -38,10 +39,11 @@ TEST(ViewerScene, SkinningMatricesReproduceTheRigsSkinning) {
   ASSERT_EQ(m.size(), 2u);
   for (int i = 0; i < n; ++i) {
     const glm::vec4 v(rig.bind_mesh.V(i, 0), rig.bind_mesh.V(i, 1), rig.bind_mesh.V(i, 2), 1.0);
-    const glm::vec4 blended =
-        static_cast<float>(rig.weights.weights(i, 0)) * (m[0] * v) + static_cast<float>(rig.weights.weights(i, 1)) * (m[1] * v);
+    const glm::vec4 blended = static_cast<float>(rig.weights.weights(i, 0)) * (m[0] * v) +
+                              static_cast<float>(rig.weights.weights(i, 1)) * (m[1] * v);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(blended[k], expected(i, k), 1e-5);
-    const Eigen::Vector3d cpu = skin_vertex(rig.bind_mesh.V.row(i).transpose(), i, rig.weights, rig.skeleton, global);
+    const Eigen::Vector3d cpu =
+        skin_vertex(rig.bind_mesh.V.row(i).transpose(), i, rig.weights, rig.skeleton, global);
     EXPECT_NEAR((cpu - expected.row(i).transpose()).norm(), 0.0, 1e-12);
   }
   EXPECT_TRUE(can_skin(rig.skeleton, rig.weights, n, global));
@@ -102,7 +104,8 @@ TEST(ViewerScene, SyntheticRigIsAValidRigWithManyJoints) {
   for (const Joint& j : rig.skeleton.joints) {
     if (j.parent < 0) continue;
     const RigidTransform& p = pose[j.parent];
-    const Eigen::Vector3d carried = p.rotation * (j.position - rig.skeleton.joints[j.parent].position) + p.translation;
+    const Eigen::Vector3d carried =
+        p.rotation * (j.position - rig.skeleton.joints[j.parent].position) + p.translation;
     EXPECT_NEAR((carried - pose[&j - rig.skeleton.joints.data()].translation).norm(), 0.0, 1e-9);
   }
   // It moves: some joint is displaced at t = 0.4.
@@ -114,7 +117,8 @@ TEST(ViewerScene, SyntheticRigIsAValidRigWithManyJoints) {
 }
 
 TEST(ViewerScript, ParsesCommandsAndRejectsBadOnes) {
-  const auto commands = parse_script(" wait 3; scrub 5 ;run;cancel; wait-idle; mode overlay; open a b; quit ");
+  const auto commands =
+      parse_script(" wait 3; scrub 5 ;run;cancel; wait-idle; mode overlay; open a b; quit ");
   ASSERT_EQ(commands.size(), 8u);
   EXPECT_EQ(commands[0].name, "wait");
   EXPECT_EQ(commands[0].args, std::vector<std::string>{"3"});
@@ -151,7 +155,8 @@ int parse(std::vector<std::string> args, ViewerOptions& o) {
 
 TEST(ViewerOptionsTest, SizeModesAndHeadlessActions) {
   ViewerOptions o;
-  EXPECT_EQ(parse({"--headless", "--screenshot", "x.png", "--size", "640x360", "--frame", "3"}, o), -1);
+  EXPECT_EQ(parse({"--headless", "--screenshot", "x.png", "--size", "640x360", "--frame", "3"}, o),
+            -1);
   EXPECT_EQ(o.width, 640);
   EXPECT_EQ(o.height, 360);
   EXPECT_EQ(o.frame, 3);
@@ -161,7 +166,7 @@ TEST(ViewerOptionsTest, SizeModesAndHeadlessActions) {
   };
   EXPECT_EQ(code({"--size", "640"}), 2);
   EXPECT_EQ(code({"--size", "0x0"}), 2);
-  EXPECT_EQ(code({"--headless"}), 2);  // nothing to do
+  EXPECT_EQ(code({"--headless"}), 2);             // nothing to do
   EXPECT_EQ(code({"--screenshot", "x.png"}), 2);  // screenshots are headless
   EXPECT_EQ(code({"--headless-api", "vulkan", "--headless", "--bench", "3"}), 2);
   EXPECT_EQ(code({"--bench-while-running"}), 2);

@@ -17,7 +17,8 @@ namespace {
 using namespace std::chrono_literals;
 
 // Frame i is an icosphere of radius 1 + i, so every result can be traced to its file.
-std::vector<std::string> write_frames(const test::TempDir& dir, int count, const std::string& prefix = "f") {
+std::vector<std::string> write_frames(const test::TempDir& dir, int count,
+                                      const std::string& prefix = "f") {
   std::vector<std::string> files;
   for (int i = 0; i < count; ++i) {
     files.push_back((dir / (prefix + std::to_string(i) + ".obj")).string());
@@ -45,7 +46,8 @@ TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
   std::vector<const FrameResult*> seen(frames.size(), nullptr);
   std::vector<std::shared_ptr<const FrameResult>> keep;
   int last_ready = 0;
-  for (auto start = std::chrono::steady_clock::now(); std::chrono::steady_clock::now() - start < 60s;) {
+  for (auto start = std::chrono::steady_clock::now();
+       std::chrono::steady_clock::now() - start < 60s;) {
     const WorkerStatus status = worker.status();
     const auto states = worker.frame_states();
     EXPECT_GE(status.frames_ready, last_ready);

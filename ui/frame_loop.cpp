@@ -106,8 +106,10 @@ FrameTimes bench_frames(Viewer& viewer, FrameSurface& surface, ImGuiLayer* ui, i
 
 void write_png(const std::string& path, const engine::Image& image) {
   const std::string png = engine::encode_png(image);
-  write_file_atomically(path, [&](std::ostream& out) { out.write(png.data(), static_cast<std::streamsize>(png.size())); },
-                        true);
+  write_file_atomically(
+      path,
+      [&](std::ostream& out) { out.write(png.data(), static_cast<std::streamsize>(png.size())); },
+      true);
 }
 
 }  // namespace bsc::viewer

@@ -18,11 +18,11 @@ namespace bsc::viewer {
 class FrameSurface {
  public:
   virtual ~FrameSurface() = default;
-  virtual glm::ivec2 size() const = 0;      // framebuffer pixels
-  virtual bool closed() const = 0;          // the user closed the window
-  virtual void begin_frame() = 0;           // poll events, bind the framebuffer
-  virtual void end_frame() = 0;             // present (swap) or finish
-  virtual engine::Image capture() = 0;      // the frame just drawn (before end_frame)
+  virtual glm::ivec2 size() const = 0;  // framebuffer pixels
+  virtual bool closed() const = 0;      // the user closed the window
+  virtual void begin_frame() = 0;       // poll events, bind the framebuffer
+  virtual void end_frame() = 0;         // present (swap) or finish
+  virtual engine::Image capture() = 0;  // the frame just drawn (before end_frame)
 };
 
 struct LoopOptions {

@@ -69,7 +69,8 @@ int run_headless(const ViewerOptions& o, ViewerConfig config, ScriptRunner& scri
     const engine::Image image = surface.capture();
     surface.end_frame();
     write_png(o.screenshot, image);
-    std::cerr << "bsc-viewer: wrote " << o.screenshot << " (" << image.width << "x" << image.height << ")\n";
+    std::cerr << "bsc-viewer: wrote " << o.screenshot << " (" << image.width << "x" << image.height
+              << ")\n";
   }
   if (o.bench > 0) {
     if (!o.bench_while_running)
@@ -131,7 +132,8 @@ int main(int argc, char** argv) {
     std::cerr << "bsc-viewer: " << e.what() << '\n';
     return 2;
   } catch (const bsc::engine::GlError& e) {
-    std::cerr << "bsc-viewer: " << e.what() << (options.headless ? "" : " (try --headless)") << '\n';
+    std::cerr << "bsc-viewer: " << e.what() << (options.headless ? "" : " (try --headless)")
+              << '\n';
     return 1;
   } catch (const std::bad_alloc&) {
     std::cerr << "bsc-viewer: out of memory\n";

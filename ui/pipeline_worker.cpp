@@ -159,7 +159,8 @@ void PipelineWorker::thread_main() {
   }
 }
 
-void PipelineWorker::run(const RunRequest& request, uint64_t generation, const CancelToken& cancel) {
+void PipelineWorker::run(const RunRequest& request, uint64_t generation,
+                         const CancelToken& cancel) {
   const int count = static_cast<int>(request.frames.size());
   const int threads = std::max(1, std::min(frame_worker_count(request.job), std::max(count, 1)));
   auto finish = [&](RunState state, const std::string& error, bool input_error) {
@@ -174,7 +175,8 @@ void PipelineWorker::run(const RunRequest& request, uint64_t generation, const C
   // Source: reused when nothing it depends on changed.
   const auto source_start = Clock::now();
   std::shared_ptr<const SourceResult> source;
-  const bool reuse = prepared_ && prepared_from_ && !source_options_differ(*prepared_from_, request);
+  const bool reuse =
+      prepared_ && prepared_from_ && !source_options_differ(*prepared_from_, request);
   try {
     if (reuse) {
       source = prepared_;
@@ -261,7 +263,8 @@ void PipelineWorker::process_one(const RunRequest& request, const SourceResult& 
     auto failed = std::make_shared<FrameResult>();
     failed->index = index;
     failed->file = file;
-    failed->error = dynamic_cast<const InputError*>(&e) ? e.what() : std::string("internal error: ") + e.what();
+    failed->error =
+        dynamic_cast<const InputError*>(&e) ? e.what() : std::string("internal error: ") + e.what();
     result = failed;
   }
   std::lock_guard lock(mutex_);

@@ -44,16 +44,16 @@ const char* to_string(RunState state);
 struct WorkerStatus {
   uint64_t generation = 0;  // which start() this describes
   RunState state = RunState::Idle;
-  std::string error;        // why the run failed (Failed)
-  bool input_error = false; // the failure was bad input (an unusable source file)
+  std::string error;         // why the run failed (Failed)
+  bool input_error = false;  // the failure was bad input (an unusable source file)
   bool source_reused = false;
-  StageProgress stage;      // the source stage last reported
+  StageProgress stage;  // the source stage last reported
   int frames_total = 0;
-  int frames_ready = 0;     // processed, including failed ones
+  int frames_ready = 0;  // processed, including failed ones
   int frames_failed = 0;
-  double source_ms = 0;     // wall time preparing the source in this run
-  double frames_ms = 0;     // wall time of the frame stage so far
-  int threads = 0;          // frame workers of this run
+  double source_ms = 0;  // wall time preparing the source in this run
+  double frames_ms = 0;  // wall time of the frame stage so far
+  int threads = 0;       // frame workers of this run
   bool active() const { return state == RunState::Running; }
 };
 
@@ -94,10 +94,10 @@ class PipelineWorker {
   std::condition_variable wake_;
   mutable std::condition_variable idle_;
   bool stop_ = false;
-  bool busy_ = false;                     // a run is executing on the thread
+  bool busy_ = false;  // a run is executing on the thread
   std::optional<RunRequest> pending_;
-  uint64_t generation_ = 0;               // of the newest start()
-  std::shared_ptr<CancelToken> cancel_;   // of the newest start()
+  uint64_t generation_ = 0;              // of the newest start()
+  std::shared_ptr<CancelToken> cancel_;  // of the newest start()
 
   // Published results (guarded by mutex_).
   std::shared_ptr<const SourceResult> source_;

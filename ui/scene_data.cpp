@@ -26,7 +26,8 @@ std::vector<glm::vec3> points_of(const Vertices& P) {
   return out;
 }
 
-void skin_arrays(const SkinWeights& weights, std::vector<int32_t>& joints, std::vector<float>& values) {
+void skin_arrays(const SkinWeights& weights, std::vector<int32_t>& joints,
+                 std::vector<float>& values) {
   const int n = weights.num_vertices();
   joints.assign(4 * static_cast<size_t>(n), 0);
   values.assign(4 * static_cast<size_t>(n), 0.0f);
@@ -54,7 +55,8 @@ std::vector<glm::mat4> skinning_matrices(const Skeleton& skeleton,
 std::vector<glm::vec3> posed_joints(const std::vector<RigidTransform>& global) {
   std::vector<glm::vec3> out;
   out.reserve(global.size());
-  for (const auto& g : global) out.emplace_back(g.translation.x(), g.translation.y(), g.translation.z());
+  for (const auto& g : global)
+    out.emplace_back(g.translation.x(), g.translation.y(), g.translation.z());
   return out;
 }
 
@@ -90,8 +92,9 @@ std::vector<float> position_colors(const Vertices& V) {
   return out;
 }
 
-std::vector<float> transfer_colors(const std::vector<float>& source_colors, const std::vector<int>& map,
-                                   int target_vertices, const glm::vec3& unmapped) {
+std::vector<float> transfer_colors(const std::vector<float>& source_colors,
+                                   const std::vector<int>& map, int target_vertices,
+                                   const glm::vec3& unmapped) {
   std::vector<float> sum(3 * static_cast<size_t>(target_vertices), 0.0f);
   std::vector<int> count(target_vertices, 0);
   const size_t sources = std::min(map.size(), source_colors.size() / 3);

@@ -16,7 +16,8 @@ std::vector<uint32_t> flat_triangles(const Faces& F);
 std::vector<glm::vec3> points_of(const Vertices& P);  // one per row
 
 // Four (joint, weight) pairs per vertex, as GpuMesh::set_skin takes them.
-void skin_arrays(const SkinWeights& weights, std::vector<int32_t>& joints, std::vector<float>& values);
+void skin_arrays(const SkinWeights& weights, std::vector<int32_t>& joints,
+                 std::vector<float>& values);
 
 // Per joint j: G_j * translate(-p_j), taking bind-pose positions to posed ones (rig.h).
 std::vector<glm::mat4> skinning_matrices(const Skeleton& skeleton,
@@ -38,8 +39,9 @@ std::vector<float> position_colors(const Vertices& V);
 // Colour transfer through a correspondence (source vertex -> target vertex): each target
 // vertex gets the mean colour of the source vertices mapped to it, `unmapped` if none.
 // Entries of the map out of range are ignored.
-std::vector<float> transfer_colors(const std::vector<float>& source_colors, const std::vector<int>& map,
-                                   int target_vertices, const glm::vec3& unmapped);
+std::vector<float> transfer_colors(const std::vector<float>& source_colors,
+                                   const std::vector<int>& map, int target_vertices,
+                                   const glm::vec3& unmapped);
 
 // Finite minimum and maximum of a field ({0, 1} when it has no finite value; widened when
 // constant).

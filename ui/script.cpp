@@ -13,10 +13,12 @@ namespace {
 // Command -> (minimum, maximum) argument counts.
 const std::map<std::string, std::pair<int, int>>& grammar() {
   static const std::map<std::string, std::pair<int, int>> g = {
-      {"wait", {1, 1}},   {"wait-ready", {0, 1}},   {"wait-idle", {0, 0}},    {"run", {0, 0}},
-      {"cancel", {0, 0}}, {"scrub", {1, 1}},        {"play", {0, 0}},         {"pause", {0, 0}},
-      {"mode", {1, 1}},   {"color", {1, 1}},        {"select", {1, 1}},       {"expect-frame", {1, 1}},
-      {"expect-state", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}, {"open", {1, 1000}}};
+      {"wait", {1, 1}},         {"wait-ready", {0, 1}}, {"wait-idle", {0, 0}},
+      {"run", {0, 0}},          {"cancel", {0, 0}},     {"scrub", {1, 1}},
+      {"play", {0, 0}},         {"pause", {0, 0}},      {"mode", {1, 1}},
+      {"color", {1, 1}},        {"select", {1, 1}},     {"expect-frame", {1, 1}},
+      {"expect-state", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}},
+      {"open", {1, 1000}}};
   return g;
 }
 
@@ -47,7 +49,8 @@ std::vector<ScriptCommand> parse_script(const std::string& text) {
     const bool numeric = c.name == "wait" || c.name == "wait-ready" || c.name == "scrub" ||
                          c.name == "select" || c.name == "expect-frame";
     if (numeric && n == 1 && !is_integer(c.args[0]))
-      throw InputError("--script", "'" + c.name + "' needs a non-negative integer, got '" + c.args[0] + "'");
+      throw InputError("--script",
+                       "'" + c.name + "' needs a non-negative integer, got '" + c.args[0] + "'");
     if (c.name == "mode") parse_display_mode(c.args[0]);  // throws on a bad name
     if (c.name == "color" && c.args[0] != "plain" && c.args[0] != "correspondence")
       throw InputError("--script", "color is plain or correspondence");
@@ -97,8 +100,9 @@ ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
       }
       waiting_ = false;
       if (c.name == "wait-idle")
-        std::cout << "script: idle (" << to_string(status.state) << ") after " << elapsed_ms(wait_start_)
-                  << " ms, " << elapsed_ms(cancel_time_) << " ms after the last cancel" << std::endl;
+        std::cout << "script: idle (" << to_string(status.state) << ") after "
+                  << elapsed_ms(wait_start_) << " ms, " << elapsed_ms(cancel_time_)
+                  << " ms after the last cancel" << std::endl;
       else
         std::cout << "script: " << status.frames_ready << " frames ready" << std::endl;
     } else if (c.name == "wait") {
@@ -112,7 +116,8 @@ ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
       continue;
     } else if (c.name == "open") {
       viewer.open_paths(c.args);  // what dropping these paths onto the window does
-      std::cout << "script: open" << (viewer.message().empty() ? "" : " failed: " + viewer.message()) << std::endl;
+      std::cout << "script: open"
+                << (viewer.message().empty() ? "" : " failed: " + viewer.message()) << std::endl;
     } else if (c.name == "run") {
       viewer.run_pipeline();
       std::cout << "script: run" << std::endl;
@@ -143,7 +148,8 @@ ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
       std::cout << "script: frame " << want << " on screen" << std::endl;
     } else if (c.name == "expect-state") {
       if (arg != to_string(status.state)) {
-        std::cout << "script: expected the pipeline " << arg << ", it is " << to_string(status.state) << std::endl;
+        std::cout << "script: expected the pipeline " << arg << ", it is "
+                  << to_string(status.state) << std::endl;
         return Step::Failed;
       }
       std::cout << "script: pipeline " << arg << std::endl;

@@ -46,8 +46,8 @@ class ScriptRunner {
   using Clock = std::chrono::steady_clock;
   std::vector<ScriptCommand> commands_;
   size_t next_ = 0;
-  int frames_left_ = 0;           // of the current `wait`
-  bool waiting_ = false;          // inside wait-ready / wait-idle
+  int frames_left_ = 0;   // of the current `wait`
+  bool waiting_ = false;  // inside wait-ready / wait-idle
   Clock::time_point wait_start_;
   Clock::time_point cancel_time_;
   std::optional<std::string> screenshot_;

@@ -9,7 +9,8 @@ namespace bsc::viewer {
 
 SyntheticRig make_synthetic_rig(const Mesh& mesh, int joints) {
   const int n = mesh.num_vertices();
-  if (joints < 1 || n < joints) throw std::invalid_argument("synthetic rig: need at least one vertex per joint");
+  if (joints < 1 || n < joints)
+    throw std::invalid_argument("synthetic rig: need at least one vertex per joint");
   const Vertices& V = mesh.V;
   // Farthest-point seeds, then a few Lloyd steps: clusters of similar extent.
   std::vector<int> seeds = {0};
@@ -70,7 +71,8 @@ SyntheticRig make_synthetic_rig(const Mesh& mesh, int joints) {
   // Weights: inverse squared distance to the four nearest joints.
   const int k_used = std::min(joints, kMaxInfluences);
   rig.weights.joints = Eigen::Matrix<int, Eigen::Dynamic, kMaxInfluences>::Zero(n, kMaxInfluences);
-  rig.weights.weights = Eigen::Matrix<double, Eigen::Dynamic, kMaxInfluences>::Zero(n, kMaxInfluences);
+  rig.weights.weights =
+      Eigen::Matrix<double, Eigen::Dynamic, kMaxInfluences>::Zero(n, kMaxInfluences);
   std::vector<int> order(joints);
   for (int i = 0; i < n; ++i) {
     const Eigen::VectorXd d2 = (centres.rowwise() - V.row(i)).rowwise().squaredNorm();
@@ -96,7 +98,8 @@ std::vector<RigidTransform> synthetic_pose(const Skeleton& skeleton, double time
     const Joint& joint = skeleton.joints[j];
     // Each joint swings about its own axis with its own phase, by up to 8 degrees.
     const double angle = 0.14 * std::sin(2.0 * time + 0.7 * j);
-    const Eigen::Vector3d axis = Eigen::Vector3d(std::sin(1.3 * j), 1.0, std::cos(0.9 * j)).normalized();
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(std::sin(1.3 * j), 1.0, std::cos(0.9 * j)).normalized();
     const Eigen::Quaterniond swing(Eigen::AngleAxisd(angle, axis));
     if (joint.parent < 0) {
       global[j].rotation = swing;

@@ -35,7 +35,8 @@ std::vector<engine::LineVertex> ground_grid(const engine::Bounds& bounds) {
   const float half = std::max(bounds.radius(), 1e-3f) * 1.6f;
   const float step = grid_step(2.0f * half, 16);
   const glm::vec3 c = bounds.center();
-  const float x0 = std::floor((c.x - half) / step) * step, z0 = std::floor((c.z - half) / step) * step;
+  const float x0 = std::floor((c.x - half) / step) * step,
+              z0 = std::floor((c.z - half) / step) * step;
   const int n = static_cast<int>(std::ceil(2.0f * half / step)) + 1;
   const float y = bounds.min.y;
   const glm::vec4 color{1.0f, 1.0f, 1.0f, 0.07f};
@@ -58,7 +59,8 @@ DisplayMode parse_display_mode(const std::string& name) {
   if (name == "skinned") return DisplayMode::Skinned;
   if (name == "side") return DisplayMode::SideBySide;
   if (name == "overlay") return DisplayMode::Overlay;
-  throw std::invalid_argument("unknown display mode '" + name + "' (target, skinned, side, overlay)");
+  throw std::invalid_argument("unknown display mode '" + name +
+                              "' (target, skinned, side, overlay)");
 }
 
 struct Viewer::Layout {
@@ -81,8 +83,9 @@ Viewer::Viewer(ViewerConfig config)
   for (const auto& f : request_.frames) frames_input_ += (frames_input_.empty() ? "" : " ") + f;
   if (request_.frames.size() > 1) {  // show the folder, not every file
     const auto parent = std::filesystem::path(request_.frames.front()).parent_path();
-    if (std::all_of(request_.frames.begin(), request_.frames.end(),
-                    [&](const std::string& f) { return std::filesystem::path(f).parent_path() == parent; }))
+    if (std::all_of(request_.frames.begin(), request_.frames.end(), [&](const std::string& f) {
+          return std::filesystem::path(f).parent_path() == parent;
+        }))
       frames_input_ = parent.string();
   }
   run_pipeline();
@@ -93,9 +96,11 @@ Viewer::~Viewer() = default;
 void Viewer::run_pipeline() { run_pipeline(request_); }
 
 void Viewer::run_pipeline(RunRequest request) {
-  request.first_frame = std::clamp(playback_.frame, 0, std::max(static_cast<int>(request.frames.size()) - 1, 0));
+  request.first_frame =
+      std::clamp(playback_.frame, 0, std::max(static_cast<int>(request.frames.size()) - 1, 0));
   if (request.frames != request_.frames) {
-    playback_.frame = std::clamp(playback_.frame, 0, std::max(static_cast<int>(request.frames.size()) - 1, 0));
+    playback_.frame =
+        std::clamp(playback_.frame, 0, std::max(static_cast<int>(request.frames.size()) - 1, 0));
     shown_frame_.reset();
     framed_ = false;
   }
@@ -143,7 +148,8 @@ const Skeleton* Viewer::skeleton() const {
 
 const SkinWeights* Viewer::weights() const {
   if (source_ && source_->skeleton.size() > 0)
-    return source_->weights.num_vertices() == source_->mesh.num_vertices() ? &source_->weights : nullptr;
+    return source_->weights.num_vertices() == source_->mesh.num_vertices() ? &source_->weights
+                                                                           : nullptr;
   if (synthetic_) return &synthetic_->weights;
   return nullptr;
 }
@@ -206,7 +212,8 @@ void Viewer::sync_frame() {
   if (!published || !published->ok() || published == shown_frame_) return;
   shown_frame_ = std::move(published);
   if (!target_mesh_) target_mesh_ = std::make_unique<engine::GpuMesh>();
-  target_mesh_->set_geometry(flat_positions(shown_frame_->mesh.V), flat_triangles(shown_frame_->mesh.F));
+  target_mesh_->set_geometry(flat_positions(shown_frame_->mesh.V),
+                             flat_triangles(shown_frame_->mesh.F));
   colors_dirty_ = true;
 }
 
@@ -228,17 +235,20 @@ void Viewer::update_pose() {
     bones_->set(skinning_matrices(*sk, pose_));
   }
   const SkinWeights* w = weights();
-  skinned_ = w && source_mesh_->has_skin() && can_skin(*sk, *w, source_mesh_->vertex_count(), pose_);
+  skinned_ =
+      w && source_mesh_->has_skin() && can_skin(*sk, *w, source_mesh_->vertex_count(), pose_);
 }
 
 void Viewer::update_colors() {
-  if (!colors_dirty_ && settings_.color == uploaded_color_ && settings_.field == uploaded_field_) return;
+  if (!colors_dirty_ && settings_.color == uploaded_color_ && settings_.field == uploaded_field_)
+    return;
   colors_dirty_ = false;
   uploaded_color_ = settings_.color;
   uploaded_field_ = settings_.field;
   const bool correspondence = settings_.color == ColorMode::Correspondence;
   if (source_mesh_) {
-    source_mesh_->set_colors(correspondence ? std::span<const float>(source_colors_) : std::span<const float>{});
+    source_mesh_->set_colors(correspondence ? std::span<const float>(source_colors_)
+                                            : std::span<const float>{});
     source_mesh_->set_scalars({});
     if (settings_.color == ColorMode::Field && source_) {
       const auto it = source_->fields.find(settings_.field);
@@ -250,8 +260,8 @@ void Viewer::update_colors() {
     target_mesh_->set_colors({});
     if (correspondence && shown_frame_ && source_ &&
         static_cast<int>(shown_frame_->map.size()) == source_->mesh.num_vertices())
-      target_mesh_->set_colors(
-          transfer_colors(source_colors_, shown_frame_->map, target_mesh_->vertex_count(), kUnmapped));
+      target_mesh_->set_colors(transfer_colors(source_colors_, shown_frame_->map,
+                                               target_mesh_->vertex_count(), kUnmapped));
   }
 }
 
@@ -300,8 +310,10 @@ engine::Bounds Viewer::posed_preview_bounds() const {
   // Skinning happens on the GPU: shift the bind bounds by how far the joints moved on average.
   glm::vec3 moved(0.0f);
   for (int j = 0; j < sk->size(); ++j)
-    moved += glm::vec3(pose_[j].translation.x(), pose_[j].translation.y(), pose_[j].translation.z()) -
-             glm::vec3(sk->joints[j].position.x(), sk->joints[j].position.y(), sk->joints[j].position.z());
+    moved +=
+        glm::vec3(pose_[j].translation.x(), pose_[j].translation.y(), pose_[j].translation.z()) -
+        glm::vec3(sk->joints[j].position.x(), sk->joints[j].position.y(),
+                  sk->joints[j].position.z());
   moved /= static_cast<float>(sk->size());
   b.min += moved;
   b.max += moved;
@@ -355,7 +367,9 @@ float Viewer::scene_scale(const Layout& l) const {
   return source_mesh_ ? 2.0f * source_mesh_->bounds().radius() : 2.0f * l.bounds.radius();
 }
 
-float Viewer::joint_radius() const { return 0.012f * scene_scale(layout()) * settings_.joint_scale; }
+float Viewer::joint_radius() const {
+  return 0.012f * scene_scale(layout()) * settings_.joint_scale;
+}
 
 int Viewer::pick_joint(const glm::vec2& pixel, const glm::ivec2& viewport) const {
   const Layout l = layout();
@@ -425,7 +439,8 @@ void Viewer::render_scene(const glm::ivec2& viewport) {
   skeleton_style.bone_radius = 0.45f * skeleton_style.joint_radius;
   skeleton_style.selected = selected_joint_;
   if (settings_.skeleton)
-    for (const auto& j : visible_joints(l)) engine::append_skeleton(j.positions, j.parents, skeleton_style, spheres, cylinders);
+    for (const auto& j : visible_joints(l))
+      engine::append_skeleton(j.positions, j.parents, skeleton_style, spheres, cylinders);
   if (settings_.base_points) {
     const float r = 0.9f * skeleton_style.joint_radius;
     if (l.preview && source_) {
@@ -435,7 +450,8 @@ void Viewer::render_scene(const glm::ivec2& viewport) {
         if (v < 0 || v >= source_->mesh.num_vertices()) continue;
         Eigen::Vector3d p = source_->mesh.V.row(v).transpose();
         if (skinned_ && w && sk) p = skin_vertex(p, v, *w, *sk, pose_);
-        spheres.push_back({glm::vec3(l.preview_model * glm::vec4(to_glm(p), 1.0f)), r, kSourceBasePoint});
+        spheres.push_back(
+            {glm::vec3(l.preview_model * glm::vec4(to_glm(p), 1.0f)), r, kSourceBasePoint});
       }
     }
     if (l.target && shown_frame_)

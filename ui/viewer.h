@@ -60,7 +60,7 @@ class Viewer {
   void render_scene(const glm::ivec2& viewport);
 
   // Actions (panels, scripts, drag and drop).
-  void run_pipeline();            // with the current request
+  void run_pipeline();  // with the current request
   void run_pipeline(RunRequest request);
   void cancel_pipeline();
   void set_frame(int frame);
@@ -127,12 +127,12 @@ class Viewer {
   bool skinned_ = false;              // the preview is skinned (a rig and a pose fit)
   ColorMode uploaded_color_ = ColorMode::Plain;
   std::string uploaded_field_;
-  bool colors_dirty_ = true;          // data changed: upload colours again
+  bool colors_dirty_ = true;  // data changed: upload colours again
   int posed_frame_ = -1;
   const void* posed_result_ = nullptr;
   bool framed_ = false;
   glm::vec3 side_axis_{1.0f, 0.0f, 0.0f};  // side by side: preview at -axis of the target
-  bool panels_drawn_ = false;  // this frame has panels: keep the scene clear of them
+  bool panels_drawn_ = false;              // this frame has panels: keep the scene clear of them
   // Framebuffer pixels the panels cover along each edge, measured from their windows.
   float covered_left_ = 0.0f, covered_right_ = 0.0f, covered_bottom_ = 0.0f;
   int selected_joint_ = -1;

@@ -26,7 +26,8 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
       ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
   app.add_option("--frame", o.frame, "Frame to show (and to capture with --screenshot)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--screenshot", o.screenshot, "Headless: wait for the pipeline, write this PNG, exit");
+  app.add_option("--screenshot", o.screenshot,
+                 "Headless: wait for the pipeline, write this PNG, exit");
   std::string size;
   app.add_option("--size", size, "Window or image size WxH (default 1280x720)");
   app.add_flag("--no-ui", o.no_ui, "Render the scene without the panels");
@@ -40,7 +41,8 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
   app.add_option("--synthetic-rig", o.synthetic_rig,
                  "Stand-in skeleton of N joints while the pipeline gives none (display only)")
       ->check(CLI::Range(0, 1024));
-  app.add_option("--samples", o.samples, "Multisampling (0: off)")->check(CLI::IsMember({0, 2, 4, 8}));
+  app.add_option("--samples", o.samples, "Multisampling (0: off)")
+      ->check(CLI::IsMember({0, 2, 4, 8}));
   app.add_option("--mode", o.mode, "Display: target, skinned, side (by side), overlay")
       ->check(CLI::IsMember({"target", "skinned", "side", "overlay"}));
   app.add_flag("!--no-vsync", o.vsync, "Window: do not wait for the display's refresh");
@@ -61,7 +63,8 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
     if (o.headless && o.screenshot.empty() && o.bench == 0 && o.script.empty())
       throw CLI::ValidationError("--headless", "needs --screenshot, --bench or --script");
     if (!o.screenshot.empty() && !o.headless)
-      throw CLI::ValidationError("--screenshot", "is for --headless (use the script's screenshot command in a window)");
+      throw CLI::ValidationError(
+          "--screenshot", "is for --headless (use the script's screenshot command in a window)");
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
@@ -77,8 +80,9 @@ RunRequest resolve_run_request(const ViewerOptions& o, const std::string& execut
   if (frame_args.empty() && source.empty()) {
     const auto assets = find_assets(executable, "cesiumman/frames");
     if (!assets)
-      throw InputError("", "the bundled default sequence (assets/cesiumman/frames) was not found; "
-                           "set BSC_ASSETS or give --source and --frames");
+      throw InputError("",
+                       "the bundled default sequence (assets/cesiumman/frames) was not found; "
+                       "set BSC_ASSETS or give --source and --frames");
     frame_args = {(*assets / "cesiumman" / "frames").string()};
     source = (*assets / "cesiumman" / "frames" / "frame_000.obj").string();
   }

@@ -14,18 +14,18 @@ struct ViewerOptions {
   int threads = 0;                  // frame workers; 0: every core but one
   bool headless = false;
   std::string headless_api = "auto";  // auto | egl | osmesa
-  int frame = 0;                    // frame shown first (and in --screenshot)
-  std::string screenshot;           // headless: write this PNG and exit
+  int frame = 0;                      // frame shown first (and in --screenshot)
+  std::string screenshot;             // headless: write this PNG and exit
   int width = 1280;
   int height = 720;
-  bool no_ui = false;               // render the scene without panels
-  int bench = 0;                    // render this many frames while scrubbing, print timings
-  bool bench_while_running = false; // benchmark while the pipeline works (else after it)
-  std::string script;               // test mode: commands separated by ';' (script.h)
-  int frames_to_run = 0;            // test mode: quit after this many rendered frames
-  int synthetic_rig = 0;            // joints of a stand-in rig when the pipeline has none
-  int samples = 0;                  // multisampling (0: off; it doubles llvmpipe's cost)
-  std::string mode = "side";        // target | skinned | side | overlay
+  bool no_ui = false;                // render the scene without panels
+  int bench = 0;                     // render this many frames while scrubbing, print timings
+  bool bench_while_running = false;  // benchmark while the pipeline works (else after it)
+  std::string script;                // test mode: commands separated by ';' (script.h)
+  int frames_to_run = 0;             // test mode: quit after this many rendered frames
+  int synthetic_rig = 0;             // joints of a stand-in rig when the pipeline has none
+  int samples = 0;                   // multisampling (0: off; it doubles llvmpipe's cost)
+  std::string mode = "side";         // target | skinned | side | overlay
   bool vsync = true;
 };
 

@@ -60,7 +60,8 @@ void colormap_legend(engine::Colormap map, float lo, float hi) {
     const ImU32 ca = ImGui::ColorConvertFloat4ToU32(ImVec4(a.r, a.g, a.b, 1));
     const ImU32 cb = ImGui::ColorConvertFloat4ToU32(ImVec4(b.r, b.g, b.b, 1));
     const float x0 = origin.x + width * i / kSteps, x1 = origin.x + width * (i + 1) / kSteps;
-    draw->AddRectFilledMultiColor(ImVec2(x0, origin.y), ImVec2(x1, origin.y + height), ca, cb, cb, ca);
+    draw->AddRectFilledMultiColor(ImVec2(x0, origin.y), ImVec2(x1, origin.y + height), ca, cb, cb,
+                                  ca);
   }
   ImGui::Dummy(ImVec2(width, height));
   ImGui::Text("%.4g", lo);
@@ -79,12 +80,16 @@ void Viewer::draw_panels(const glm::ivec2& viewport) {
   auto measure = [&] {
     if (ImGui::IsWindowCollapsed()) return;
     const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
-    if (pos.x < width / 3.0f) covered_left_ = std::max(covered_left_, (pos.x + size.x + kMargin) * io.DisplayFramebufferScale.x);
+    if (pos.x < width / 3.0f)
+      covered_left_ =
+          std::max(covered_left_, (pos.x + size.x + kMargin) * io.DisplayFramebufferScale.x);
     if (pos.x + size.x > 2.0f * width / 3.0f && pos.y < height / 2.0f)
-      covered_right_ = std::max(covered_right_, (width - pos.x + kMargin) * io.DisplayFramebufferScale.x);
+      covered_right_ =
+          std::max(covered_right_, (width - pos.x + kMargin) * io.DisplayFramebufferScale.x);
   };
   ImGui::SetNextWindowPos(ImVec2(kMargin, kMargin), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(kSideWidth, height - kTimelineHeight - 3 * kMargin), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(kSideWidth, height - kTimelineHeight - 3 * kMargin),
+                           ImGuiCond_FirstUseEver);
   if (ImGui::Begin("BSC Rig")) {
     measure();
     if (ImGui::CollapsingHeader("Load", ImGuiTreeNodeFlags_DefaultOpen)) draw_load_panel();
@@ -117,7 +122,8 @@ void Viewer::draw_load_panel() {
     try {
       RunRequest next = request_;
       next.frames.clear();
-      for (const auto& p : expand_sequence(split_arguments(frames_input_))) next.frames.push_back(p.string());
+      for (const auto& p : expand_sequence(split_arguments(frames_input_)))
+        next.frames.push_back(p.string());
       next.source = source_input_.empty() ? next.frames.front() : source_input_;
       source_input_ = next.source;
       message_.clear();
@@ -128,7 +134,8 @@ void Viewer::draw_load_panel() {
   }
   ImGui::SameLine();
   ImGui::TextDisabled("or drop files or a folder here");
-  if (!message_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", message_.c_str());
+  if (!message_.empty())
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", message_.c_str());
   ImGui::TextDisabled("%d frames", frame_count());
 }
 
@@ -141,8 +148,9 @@ void Viewer::draw_pipeline_panel() {
   if (ImGui::Button("Cancel")) cancel_pipeline();
   ImGui::EndDisabled();
   ImGui::SameLine();
-  ImGui::Text("%s%s, %d worker%s", to_string(status.state), status.source_reused ? " (source reused)" : "",
-              status.threads, status.threads == 1 ? "" : "s");
+  ImGui::Text("%s%s, %d worker%s", to_string(status.state),
+              status.source_reused ? " (source reused)" : "", status.threads,
+              status.threads == 1 ? "" : "s");
   ImGui::TextDisabled("Source options (re-run everything)");
   ImGui::PushItemWidth(-130.0f);
   if (ImGui::InputText("skeleton file", &skeleton_input_, ImGuiInputTextFlags_EnterReturnsTrue)) {
@@ -162,22 +170,28 @@ void Viewer::draw_pipeline_panel() {
   help_marker("Frame workers; 0: every core but one. Applies at the next run.");
   if (rerun) run_pipeline();
 
-  const float stage_fraction = status.stage.total > 0 ? static_cast<float>(status.stage.done) / status.stage.total : 0.0f;
-  const std::string stage_label = status.stage.stage.empty()
-                                      ? std::string(status.source_reused ? "source reused" : "source")
-                                      : status.stage.stage + " " + std::to_string(status.stage.done) + "/" +
-                                            std::to_string(status.stage.total);
+  const float stage_fraction =
+      status.stage.total > 0 ? static_cast<float>(status.stage.done) / status.stage.total : 0.0f;
+  const std::string stage_label =
+      status.stage.stage.empty() ? std::string(status.source_reused ? "source reused" : "source")
+                                 : status.stage.stage + " " + std::to_string(status.stage.done) +
+                                       "/" + std::to_string(status.stage.total);
   ImGui::ProgressBar(source_ ? 1.0f : stage_fraction, ImVec2(-1, 0), stage_label.c_str());
-  const float frames_fraction = status.frames_total > 0 ? static_cast<float>(status.frames_ready) / status.frames_total : 0.0f;
-  const std::string frames_label = std::to_string(status.frames_ready) + "/" + std::to_string(status.frames_total) +
-                                   " frames" + (status.frames_failed ? ", " + std::to_string(status.frames_failed) + " failed" : "");
+  const float frames_fraction = status.frames_total > 0
+                                    ? static_cast<float>(status.frames_ready) / status.frames_total
+                                    : 0.0f;
+  const std::string frames_label =
+      std::to_string(status.frames_ready) + "/" + std::to_string(status.frames_total) + " frames" +
+      (status.frames_failed ? ", " + std::to_string(status.frames_failed) + " failed" : "");
   ImGui::ProgressBar(frames_fraction, ImVec2(-1, 0), frames_label.c_str());
   ImGui::Text("source %.0f ms   frames %.0f ms", status.source_ms, status.frames_ms);
-  if (!status.error.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status.error.c_str());
+  if (!status.error.empty())
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status.error.c_str());
 
   if (ImGui::TreeNode("Timings")) {
     if (source_)
-      for (const auto& [name, ms] : source_->timings_ms) ImGui::Text("source %-14s %8.1f ms", name.c_str(), ms);
+      for (const auto& [name, ms] : source_->timings_ms)
+        ImGui::Text("source %-14s %8.1f ms", name.c_str(), ms);
     std::map<std::string, std::pair<double, int>> frame_totals;
     std::vector<const FrameResult*> failed;
     for (const auto& f : worker_.frames()) {
@@ -195,7 +209,8 @@ void Viewer::draw_pipeline_panel() {
       ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", failed[i]->error.c_str());
     ImGui::TreePop();
   }
-  if (source_ && !source_->notes.empty() && ImGui::TreeNode("Notes", "Notes (%zu)", source_->notes.size())) {
+  if (source_ && !source_->notes.empty() &&
+      ImGui::TreeNode("Notes", "Notes (%zu)", source_->notes.size())) {
     for (const auto& note : source_->notes) ImGui::TextWrapped("%s", note.c_str());
     ImGui::TreePop();
   }
@@ -224,16 +239,19 @@ void Viewer::draw_view_panel() {
   std::vector<std::string> fields;
   if (source_)
     for (const auto& [name, values] : source_->fields) fields.push_back(name);
-  std::string current = settings_.color == ColorMode::Plain            ? "plain"
-                        : settings_.color == ColorMode::Correspondence ? "correspondence"
-                                                                       : "field: " + settings_.field;
+  std::string current = settings_.color == ColorMode::Plain ? "plain"
+                        : settings_.color == ColorMode::Correspondence
+                            ? "correspondence"
+                            : "field: " + settings_.field;
   ImGui::SetNextItemWidth(200.0f);
   if (ImGui::BeginCombo("colour", current.c_str())) {
-    if (ImGui::Selectable("plain", settings_.color == ColorMode::Plain)) settings_.color = ColorMode::Plain;
+    if (ImGui::Selectable("plain", settings_.color == ColorMode::Plain))
+      settings_.color = ColorMode::Plain;
     if (ImGui::Selectable("correspondence", settings_.color == ColorMode::Correspondence))
       settings_.color = ColorMode::Correspondence;
     for (const auto& f : fields)
-      if (ImGui::Selectable(("field: " + f).c_str(), settings_.color == ColorMode::Field && settings_.field == f)) {
+      if (ImGui::Selectable(("field: " + f).c_str(),
+                            settings_.color == ColorMode::Field && settings_.field == f)) {
         settings_.color = ColorMode::Field;
         settings_.field = f;
       }
@@ -241,14 +259,18 @@ void Viewer::draw_view_panel() {
   }
   if (fields.empty()) help_marker("Scalar fields appear here when the pipeline publishes them.");
   if (settings_.color == ColorMode::Correspondence) {
-    ImGui::TextWrapped("Colour = position on the source, carried to the target by the map; grey: no source vertex lands there.");
-    if (!shown_frame_ || shown_frame_->map.empty()) ImGui::TextDisabled("(no correspondence map in this frame yet)");
+    ImGui::TextWrapped(
+        "Colour = position on the source, carried to the target by the map; grey: no source vertex "
+        "lands there.");
+    if (!shown_frame_ || shown_frame_->map.empty())
+      ImGui::TextDisabled("(no correspondence map in this frame yet)");
   }
   if (settings_.color == ColorMode::Field && source_) {
     int map = static_cast<int>(settings_.colormap);
     const char* maps[] = {"viridis", "diverging"};
     ImGui::SetNextItemWidth(120.0f);
-    if (ImGui::Combo("colour map", &map, maps, IM_ARRAYSIZE(maps))) settings_.colormap = static_cast<engine::Colormap>(map);
+    if (ImGui::Combo("colour map", &map, maps, IM_ARRAYSIZE(maps)))
+      settings_.colormap = static_cast<engine::Colormap>(map);
     const auto it = source_->fields.find(settings_.field);
     if (it != source_->fields.end()) {
       const auto [lo, hi] = field_range(it->second);
@@ -261,11 +283,13 @@ void Viewer::draw_view_panel() {
     ImGui::TextWrapped("No skeleton yet (the pipeline's skeleton stage has not run).");
     ImGui::PopStyleColor();
   } else {
-    ImGui::TextWrapped("%d joints%s; %s", sk->size(), synthetic_ ? " (synthetic stand-in)" : "",
-                       skinned_ ? "preview skinned on the GPU" : "bind pose (no transforms for this frame)");
+    ImGui::TextWrapped(
+        "%d joints%s; %s", sk->size(), synthetic_ ? " (synthetic stand-in)" : "",
+        skinned_ ? "preview skinned on the GPU" : "bind pose (no transforms for this frame)");
     if (selected_joint_ >= 0 && selected_joint_ < sk->size()) {
       const Joint& j = sk->joints[selected_joint_];
-      ImGui::Text("selected: %s (parent %s)", j.name.c_str(), j.parent >= 0 ? sk->joints[j.parent].name.c_str() : "none");
+      ImGui::Text("selected: %s (parent %s)", j.name.c_str(),
+                  j.parent >= 0 ? sk->joints[j.parent].name.c_str() : "none");
     } else {
       ImGui::TextDisabled("click a joint to select it");
     }
@@ -287,12 +311,14 @@ void Viewer::draw_stats_panel() {
   const std::vector<float> times(frame_times_ms_.begin(), frame_times_ms_.end());
   if (!times.empty()) {
     const float worst = *std::max_element(times.begin(), times.end());
-    ImGui::PlotLines("##frame times", times.data(), static_cast<int>(times.size()), 0,
-                     ("frame time, max " + std::to_string(static_cast<int>(std::ceil(worst))) + " ms").c_str(),
-                     0.0f, std::max(worst, 16.7f), ImVec2(-1, 48));
+    ImGui::PlotLines(
+        "##frame times", times.data(), static_cast<int>(times.size()), 0,
+        ("frame time, max " + std::to_string(static_cast<int>(std::ceil(worst))) + " ms").c_str(),
+        0.0f, std::max(worst, 16.7f), ImVec2(-1, 48));
   }
   if (source_)
-    ImGui::Text("source: %d vertices, %d faces", source_->mesh.num_vertices(), source_->mesh.num_faces());
+    ImGui::Text("source: %d vertices, %d faces", source_->mesh.num_vertices(),
+                source_->mesh.num_faces());
   if (shown_frame_)
     ImGui::Text("frame %d: %d vertices%s", shown_frame_->index, shown_frame_->mesh.num_vertices(),
                 shown_frame_->mesh.is_point_set() ? " (points)" : "");
@@ -324,16 +350,19 @@ void Viewer::draw_stats_panel() {
     lo = std::min(lo, values[i]);
     hi = std::max(hi, values[i]);
   }
-  ImGui::PlotLines("##quality plot", values.data(), static_cast<int>(values.size()), 0, "per frame", lo,
-                   hi > lo ? hi : lo + 1.0f, ImVec2(-1, 64));
+  ImGui::PlotLines("##quality plot", values.data(), static_cast<int>(values.size()), 0, "per frame",
+                   lo, hi > lo ? hi : lo + 1.0f, ImVec2(-1, 64));
 }
 
 void Viewer::draw_timeline(const glm::ivec2& /*viewport*/) {
   const ImGuiIO& io = ImGui::GetIO();
-  ImGui::SetNextWindowPos(ImVec2(kMargin, io.DisplaySize.y - kTimelineHeight - kMargin), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x - 2 * kMargin, kTimelineHeight), ImGuiCond_Always);
-  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
-                                 ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoCollapse;
+  ImGui::SetNextWindowPos(ImVec2(kMargin, io.DisplaySize.y - kTimelineHeight - kMargin),
+                          ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x - 2 * kMargin, kTimelineHeight),
+                           ImGuiCond_Always);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize |
+                                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoScrollbar |
+                                 ImGuiWindowFlags_NoCollapse;
   if (!ImGui::Begin("Timeline", nullptr, flags)) {
     ImGui::End();
     return;
@@ -343,7 +372,8 @@ void Viewer::draw_timeline(const glm::ivec2& /*viewport*/) {
   ImGui::SameLine();
   if (ImGui::Button("<")) set_frame(playback_.frame - 1);
   ImGui::SameLine();
-  if (ImGui::Button(playback_.playing ? "Pause" : "Play ", ImVec2(52, 0))) playback_.playing = !playback_.playing;
+  if (ImGui::Button(playback_.playing ? "Pause" : "Play ", ImVec2(52, 0)))
+    playback_.playing = !playback_.playing;
   ImGui::SameLine();
   if (ImGui::Button(">")) set_frame(playback_.frame + 1);
   ImGui::SameLine();
@@ -371,11 +401,13 @@ void Viewer::draw_timeline(const glm::ivec2& /*viewport*/) {
   for (int i = 0; i < count; ++i) {
     const float x0 = origin.x + width * i / count, x1 = origin.x + width * (i + 1) / count;
     const FrameState s = i < static_cast<int>(states.size()) ? states[i] : FrameState::Pending;
-    draw->AddRectFilled(ImVec2(x0, origin.y), ImVec2(std::max(x1 - 1.0f, x0 + 1.0f), origin.y + height), state_color(s));
+    draw->AddRectFilled(ImVec2(x0, origin.y),
+                        ImVec2(std::max(x1 - 1.0f, x0 + 1.0f), origin.y + height), state_color(s));
   }
   if (count > 0) {
     const float x = origin.x + width * (playback_.frame + 0.5f) / count;
-    draw->AddLine(ImVec2(x, origin.y - 2), ImVec2(x, origin.y + height + 2), IM_COL32(255, 255, 255, 255), 2.0f);
+    draw->AddLine(ImVec2(x, origin.y - 2), ImVec2(x, origin.y + height + 2),
+                  IM_COL32(255, 255, 255, 255), 2.0f);
   }
   const char* name = playback_.frame < count ? request_.frames[playback_.frame].c_str() : "";
   const bool ready = shown_frame_ && shown_frame_->index == playback_.frame;
@@ -399,15 +431,19 @@ void Viewer::handle_view_input(const glm::ivec2& viewport) {
       else
         camera_.orbit(-delta.x * 0.008f, delta.y * 0.008f);
     }
-    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right) ||
+        ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
       camera_.pan(delta, viewport);
     if (io.MouseWheel != 0.0f) camera_.zoom(std::pow(0.88f, io.MouseWheel));
-    if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && !dragging_) selected_joint_ = pick_joint(mouse, viewport);
+    if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && !dragging_)
+      selected_joint_ = pick_joint(mouse, viewport);
   }
   if (!io.WantCaptureKeyboard) {
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space))) playback_.playing = !playback_.playing;
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Space)))
+      playback_.playing = !playback_.playing;
     if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_LeftArrow))) set_frame(playback_.frame - 1);
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow))) set_frame(playback_.frame + 1);
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_RightArrow)))
+      set_frame(playback_.frame + 1);
     if (ImGui::IsKeyPressed('F', false)) framed_ = false;
   }
 }
