@@ -91,6 +91,13 @@ TEST(ViewerWorker, FrameOptionsRerunFramesOnlySourceOptionsEverything) {
   const auto first_source = worker.source();
   const auto first_frame = worker.frame(2);
   ASSERT_TRUE(first_source && first_frame);
+  // Each source stage's progress is kept, finished.
+  const auto stages = worker.status().stages;
+  ASSERT_FALSE(stages.empty());
+  for (const auto& stage : stages) {
+    EXPECT_FALSE(stage.stage.empty());
+    EXPECT_EQ(stage.done, stage.total) << stage.stage;
+  }
 
   r.frame_load.allow_point_set = !r.frame_load.allow_point_set;  // a frame option
   EXPECT_FALSE(source_options_differ(request_for(frames, 2), r));
@@ -98,6 +105,7 @@ TEST(ViewerWorker, FrameOptionsRerunFramesOnlySourceOptionsEverything) {
   ASSERT_TRUE(worker.wait_until_idle(60s));
   EXPECT_EQ(worker.source(), first_source) << "a frame option must not prepare the source again";
   EXPECT_TRUE(worker.status().source_reused);
+  EXPECT_TRUE(worker.status().stages.empty()) << "a reused source runs no stage";
   ASSERT_TRUE(worker.frame(2));
   EXPECT_NE(worker.frame(2), first_frame) << "frames must run again";
 

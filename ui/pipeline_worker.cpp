@@ -193,7 +193,12 @@ void PipelineWorker::run(const RunRequest& request, uint64_t generation,
       auto progress = [&](const StageProgress& p) {
         std::lock_guard lock(mutex_);
         if (!current(generation)) return;
-        status_.stage = p;
+        auto it = std::find_if(status_.stages.begin(), status_.stages.end(),
+                               [&](const StageProgress& s) { return s.stage == p.stage; });
+        if (it == status_.stages.end())
+          status_.stages.push_back(p);
+        else
+          *it = p;
         ++version_;
       };
       source = prepare_source(request.source, request.job, cancel, progress);

@@ -47,7 +47,9 @@ struct WorkerStatus {
   std::string error;         // why the run failed (Failed)
   bool input_error = false;  // the failure was bad input (an unusable source file)
   bool source_reused = false;
-  StageProgress stage;  // the source stage last reported
+  // Every source stage reported in this run, in the order they started, each with its
+  // latest progress.
+  std::vector<StageProgress> stages;
   int frames_total = 0;
   int frames_ready = 0;  // processed, including failed ones
   int frames_failed = 0;

@@ -170,13 +170,15 @@ void Viewer::draw_pipeline_panel() {
   help_marker("Frame workers; 0: every core but one. Applies at the next run.");
   if (rerun) run_pipeline();
 
-  const float stage_fraction =
-      status.stage.total > 0 ? static_cast<float>(status.stage.done) / status.stage.total : 0.0f;
-  const std::string stage_label =
-      status.stage.stage.empty() ? std::string(status.source_reused ? "source reused" : "source")
-                                 : status.stage.stage + " " + std::to_string(status.stage.done) +
-                                       "/" + std::to_string(status.stage.total);
-  ImGui::ProgressBar(source_ ? 1.0f : stage_fraction, ImVec2(-1, 0), stage_label.c_str());
+  // One bar per source stage, then the frames.
+  if (status.stages.empty())
+    ImGui::ProgressBar(source_ ? 1.0f : 0.0f, ImVec2(-1, 0),
+                       status.source_reused ? "source reused" : "source");
+  for (const StageProgress& p : status.stages) {
+    const float fraction = p.total > 0 ? static_cast<float>(p.done) / p.total : 0.0f;
+    const std::string label = p.stage + " " + std::to_string(p.done) + "/" + std::to_string(p.total);
+    ImGui::ProgressBar(fraction, ImVec2(-1, 0), label.c_str());
+  }
   const float frames_fraction = status.frames_total > 0
                                     ? static_cast<float>(status.frames_ready) / status.frames_total
                                     : 0.0f;
