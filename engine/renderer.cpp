@@ -134,6 +134,14 @@ Renderer::Renderer()
   glVertexAttribPointer(kColorAttribute, 4, GL_FLOAT, GL_FALSE, stride,
                         reinterpret_cast<void*>(offsetof(LineVertex, color)));
   glEnableVertexAttribArray(kColorAttribute);
+  glBindVertexArray(screen_vao_.id());
+  glBindBuffer(GL_ARRAY_BUFFER, screen_buffer_.id());
+  constexpr GLsizei kScreenStride = 6 * sizeof(float);
+  glVertexAttribPointer(kPositionAttribute, 2, GL_FLOAT, GL_FALSE, kScreenStride, nullptr);
+  glEnableVertexAttribArray(kPositionAttribute);
+  glVertexAttribPointer(kColorAttribute, 4, GL_FLOAT, GL_FALSE, kScreenStride,
+                        reinterpret_cast<void*>(2 * sizeof(float)));
+  glEnableVertexAttribArray(kColorAttribute);
   glBindVertexArray(0);
   check_gl("creating the renderer");
 }
@@ -320,6 +328,34 @@ void Renderer::draw_lines(std::span<const LineVertex> segments) {
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(segments.size() / 2 * 2));
   glDisable(GL_BLEND);
+  glBindVertexArray(0);
+}
+
+void Renderer::draw_screen_rects(std::span<const ScreenRect> rects) {
+  if (rects.empty()) return;
+  std::vector<float> data;
+  data.reserve(rects.size() * 36);
+  bool translucent = false;
+  for (const ScreenRect& r : rects) {
+    const glm::vec2 corners[6] = {r.min, {r.max.x, r.min.y}, r.max, r.min,
+                                  r.max, {r.min.x, r.max.y}};
+    for (const glm::vec2& c : corners)
+      data.insert(data.end(), {c.x, c.y, r.color.r, r.color.g, r.color.b, r.color.a});
+    translucent |= r.color.a < 1.0f;
+  }
+  screen_program_.use();
+  screen_program_.set("u_viewport", glm::vec2(view_.viewport));
+  glBindVertexArray(screen_vao_.id());
+  upload_buffer(screen_buffer_, GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(),
+                GL_STREAM_DRAW);
+  glDisable(GL_DEPTH_TEST);
+  if (translucent) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  }
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(6 * rects.size()));
+  glDisable(GL_BLEND);
+  glEnable(GL_DEPTH_TEST);
   glBindVertexArray(0);
 }
 

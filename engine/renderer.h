@@ -64,6 +64,13 @@ struct CylinderInstance {
   glm::vec3 color{1.0f};
 };
 
+// A rectangle in window pixels (origin top left), e.g. behind a panel.
+struct ScreenRect {
+  glm::vec2 min{0.0f};
+  glm::vec2 max{0.0f};
+  glm::vec4 color{0.0f, 0.0f, 0.0f, 1.0f};
+};
+
 struct LineVertex {
   glm::vec3 position{0.0f};
   glm::vec4 color{1.0f};
@@ -85,6 +92,9 @@ class Renderer {
   void draw_cylinders(std::span<const CylinderInstance> cylinders);
   // Consecutive pairs of vertices are segments.
   void draw_lines(std::span<const LineVertex> segments);
+  // Flat rectangles over the scene, untextured (cheap to fill in software: panel
+  // backgrounds drawn here cost a fraction of textured ones).
+  void draw_screen_rects(std::span<const ScreenRect> rects);
   // Starts a layer drawn over everything before it (until the next begin_frame), depth-
   // sorted within itself: a skeleton drawn after this is visible through the surface.
   void begin_overlay();
@@ -106,12 +116,14 @@ class Renderer {
   ShaderProgram points_program_{"points.vert", "points.frag"};
   ShaderProgram lines_program_{"lines.vert", "lines.frag"};
   ShaderProgram background_program_{"background.vert", "background.frag"};
+  ShaderProgram screen_program_{"screen.vert", "lines.frag"};
   std::unique_ptr<ShaderProgram> feedback_program_;  // built on first use
   std::unique_ptr<RenderTarget> feedback_target_;
   std::unique_ptr<InstancedShape> sphere_, cylinder_;
   std::vector<GlObject> colormap_textures_;
   GlObject empty_vao_{GlObjectKind::VertexArray};
   GlObject lines_vao_{GlObjectKind::VertexArray}, lines_buffer_{GlObjectKind::Buffer};
+  GlObject screen_vao_{GlObjectKind::VertexArray}, screen_buffer_{GlObjectKind::Buffer};
 };
 
 // Joints as spheres and bones (joint to parent) as cylinders, from plain arrays. `selected`

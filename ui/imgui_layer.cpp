@@ -14,11 +14,11 @@ namespace {
 void apply_style() {
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
-  style.WindowRounding = 4.0f;
+  style.WindowRounding = 0.0f;  // the background is a plain rectangle
   style.FrameRounding = 3.0f;
   style.GrabRounding = 3.0f;
   style.WindowBorderSize = 0.0f;
-  style.Colors[ImGuiCol_WindowBg].w = 0.88f;
+  style.Colors[ImGuiCol_WindowBg].w = 0.0f;  // filled by the engine (kPanelBackground)
 }
 
 }  // namespace

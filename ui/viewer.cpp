@@ -464,6 +464,7 @@ void Viewer::render_scene(const glm::ivec2& viewport) {
     renderer_->draw_cylinders(cylinders);
     renderer_->draw_spheres(spheres);
   }
+  if (panels_drawn_) renderer_->draw_screen_rects(panel_backgrounds_);
   panels_drawn_ = false;
 }
 

@@ -135,6 +135,7 @@ class Viewer {
   bool panels_drawn_ = false;              // this frame has panels: keep the scene clear of them
   // Framebuffer pixels the panels cover along each edge, measured from their windows.
   float covered_left_ = 0.0f, covered_right_ = 0.0f, covered_bottom_ = 0.0f;
+  std::vector<engine::ScreenRect> panel_backgrounds_;  // drawn by the engine under ImGui
   int selected_joint_ = -1;
   std::string message_;  // last problem shown in the Load panel
 

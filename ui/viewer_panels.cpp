@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "errors.h"
+#include "imgui_layer.h"
 #include "scene_data.h"
 #include "sequence.h"
 #include "viewer.h"
@@ -77,9 +78,15 @@ void Viewer::draw_panels(const glm::ivec2& viewport) {
   panels_drawn_ = true;
   covered_left_ = covered_right_ = covered_bottom_ = 0.0f;
   // What a window docked at an edge covers, so the scene is framed in the rest.
+  panel_backgrounds_.clear();
   auto measure = [&] {
     if (ImGui::IsWindowCollapsed()) return;
     const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    const ImVec2 scale = io.DisplayFramebufferScale;
+    panel_backgrounds_.push_back(
+        {{pos.x * scale.x, pos.y * scale.y},
+         {(pos.x + size.x) * scale.x, (pos.y + size.y) * scale.y},
+         {kPanelBackground[0], kPanelBackground[1], kPanelBackground[2], kPanelBackground[3]}});
     if (pos.x < width / 3.0f)
       covered_left_ =
           std::max(covered_left_, (pos.x + size.x + kMargin) * io.DisplayFramebufferScale.x);
@@ -176,7 +183,8 @@ void Viewer::draw_pipeline_panel() {
                        status.source_reused ? "source reused" : "source");
   for (const StageProgress& p : status.stages) {
     const float fraction = p.total > 0 ? static_cast<float>(p.done) / p.total : 0.0f;
-    const std::string label = p.stage + " " + std::to_string(p.done) + "/" + std::to_string(p.total);
+    const std::string label =
+        p.stage + " " + std::to_string(p.done) + "/" + std::to_string(p.total);
     ImGui::ProgressBar(fraction, ImVec2(-1, 0), label.c_str());
   }
   const float frames_fraction = status.frames_total > 0
@@ -368,6 +376,14 @@ void Viewer::draw_timeline(const glm::ivec2& /*viewport*/) {
   if (!ImGui::Begin("Timeline", nullptr, flags)) {
     ImGui::End();
     return;
+  }
+  {
+    const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    const ImVec2 scale = io.DisplayFramebufferScale;
+    panel_backgrounds_.push_back(
+        {{pos.x * scale.x, pos.y * scale.y},
+         {(pos.x + size.x) * scale.x, (pos.y + size.y) * scale.y},
+         {kPanelBackground[0], kPanelBackground[1], kPanelBackground[2], kPanelBackground[3]}});
   }
   const int count = frame_count();
   if (ImGui::Button("|<")) set_frame(0);
