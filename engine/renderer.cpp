@@ -14,95 +14,96 @@ constexpr double kOverlayDepth = 1.0 / 64.0;
 // Texture units fixed for every program.
 constexpr int kColormapUnit = 1;
 constexpr int kBonesUnit = 2;
-// Per-instance layout of shaders/instanced.vert: a column-major model matrix and a colour.
-constexpr int kInstanceFloats = 16 + 3;
-constexpr GLuint kInstanceModelAttribute = 6, kInstanceColorAttribute = 10;
 
+// A unit shape as shared vertices (3 floats each) and triangles; normals follow from it.
 struct ShapeGeometry {
-  std::vector<float> vertices;  // position, normal interleaved
+  std::vector<float> vertices;
   std::vector<uint32_t> indices;
 };
 
+// Radius 1 about the origin: two poles and rings x segments vertices between, closed.
 ShapeGeometry unit_sphere(int rings, int segments) {
   ShapeGeometry g;
-  for (int r = 0; r <= rings; ++r) {
+  auto add = [&](const glm::vec3& p) { g.vertices.insert(g.vertices.end(), {p.x, p.y, p.z}); };
+  add({0, 1, 0});
+  for (int r = 1; r < rings; ++r) {
     const float theta = static_cast<float>(M_PI) * r / rings;
-    for (int s = 0; s <= segments; ++s) {
+    for (int s = 0; s < segments; ++s) {
       const float phi = 2.0f * static_cast<float>(M_PI) * s / segments;
-      const glm::vec3 p(std::sin(theta) * std::cos(phi), std::cos(theta),
-                        std::sin(theta) * std::sin(phi));
-      g.vertices.insert(g.vertices.end(), {p.x, p.y, p.z, p.x, p.y, p.z});
+      add({std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)});
     }
   }
-  for (int r = 0; r < rings; ++r)
-    for (int s = 0; s < segments; ++s) {
-      const uint32_t a = r * (segments + 1) + s, b = a + segments + 1;
-      g.indices.insert(g.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
-    }
+  add({0, -1, 0});
+  const uint32_t south = static_cast<uint32_t>(g.vertices.size() / 3 - 1);
+  auto ring = [&](int r, int s) {
+    return static_cast<uint32_t>(1 + (r - 1) * segments + s % segments);
+  };
+  for (int s = 0; s < segments; ++s) {
+    g.indices.insert(g.indices.end(), {0, ring(1, s + 1), ring(1, s)});
+    g.indices.insert(g.indices.end(), {south, ring(rings - 1, s), ring(rings - 1, s + 1)});
+    for (int r = 1; r + 1 < rings; ++r)
+      g.indices.insert(g.indices.end(), {ring(r, s), ring(r, s + 1), ring(r + 1, s), ring(r, s + 1),
+                                         ring(r + 1, s + 1), ring(r + 1, s)});
+  }
   return g;
 }
 
-// Side of the cylinder of radius 1 from z = 0 to z = 1 (the ends are covered by joints).
+// The side of the cylinder of radius 1 from z = 0 to z = 1 (joints cover the open ends).
 ShapeGeometry unit_cylinder(int segments) {
   ShapeGeometry g;
-  for (int s = 0; s <= segments; ++s) {
+  for (int s = 0; s < segments; ++s) {
     const float phi = 2.0f * static_cast<float>(M_PI) * s / segments;
-    const float x = std::cos(phi), y = std::sin(phi);
-    g.vertices.insert(g.vertices.end(), {x, y, 0.0f, x, y, 0.0f, x, y, 1.0f, x, y, 0.0f});
+    g.vertices.insert(g.vertices.end(),
+                      {std::cos(phi), std::sin(phi), 0.0f, std::cos(phi), std::sin(phi), 1.0f});
   }
   for (int s = 0; s < segments; ++s) {
-    const uint32_t a = 2 * s;
-    g.indices.insert(g.indices.end(), {a, a + 2, a + 1, a + 1, a + 2, a + 3});
+    const uint32_t a = 2 * s, b = 2 * ((s + 1) % segments);
+    g.indices.insert(g.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
   }
   return g;
-}
-
-void append_instance(std::vector<float>& data, const glm::mat4& model, const glm::vec3& color) {
-  const float* m = glm::value_ptr(model);
-  data.insert(data.end(), m, m + 16);
-  data.insert(data.end(), {color.r, color.g, color.b});
 }
 
 }  // namespace
 
-struct Renderer::InstancedShape {
-  GlObject vao{GlObjectKind::VertexArray};
-  GlObject vertices{GlObjectKind::Buffer}, indices{GlObjectKind::Buffer};
-  GlObject instances{GlObjectKind::Buffer};
-  int index_count = 0;
+// Many copies of one unit shape (joints, bones, base points), expanded on the CPU into one
+// mesh: llvmpipe runs its whole vertex pipeline once per instance of an instanced draw,
+// which costs far more than transforming a few thousand vertices here.
+struct Renderer::ShapeBatch {
+  ShapeGeometry unit;
+  GpuMesh mesh;
+  std::vector<float> positions;
+  std::vector<uint32_t> triangles;
+  std::vector<float> colors;
 
-  explicit InstancedShape(const ShapeGeometry& g) {
-    glBindVertexArray(vao.id());
-    upload_buffer(vertices, GL_ARRAY_BUFFER, g.vertices.size() * sizeof(float), g.vertices.data());
-    const GLsizei stride = 6 * sizeof(float);
-    glVertexAttribPointer(kPositionAttribute, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-    glEnableVertexAttribArray(kPositionAttribute);
-    glVertexAttribPointer(kNormalAttribute, 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<void*>(3 * sizeof(float)));
-    glEnableVertexAttribArray(kNormalAttribute);
-    upload_buffer(indices, GL_ELEMENT_ARRAY_BUFFER, g.indices.size() * sizeof(uint32_t),
-                  g.indices.data());
-    index_count = static_cast<int>(g.indices.size());
-    glBindBuffer(GL_ARRAY_BUFFER, instances.id());
-    const GLsizei instance_stride = kInstanceFloats * sizeof(float);
-    for (GLuint c = 0; c < 4; ++c) {
-      glVertexAttribPointer(kInstanceModelAttribute + c, 4, GL_FLOAT, GL_FALSE, instance_stride,
-                            reinterpret_cast<void*>(4 * c * sizeof(float)));
-      glEnableVertexAttribArray(kInstanceModelAttribute + c);
-      glVertexAttribDivisor(kInstanceModelAttribute + c, 1);
+  explicit ShapeBatch(ShapeGeometry g) : unit(std::move(g)) {}
+
+  void build(std::span<const glm::mat4> models, std::span<const glm::vec3> instance_colors) {
+    const size_t vertices = unit.vertices.size() / 3;
+    positions.clear();
+    triangles.clear();
+    colors.clear();
+    for (size_t i = 0; i < models.size(); ++i) {
+      const uint32_t base = static_cast<uint32_t>(i * vertices);
+      for (size_t v = 0; v < vertices; ++v) {
+        const glm::vec4 p = models[i] * glm::vec4(unit.vertices[3 * v], unit.vertices[3 * v + 1],
+                                                  unit.vertices[3 * v + 2], 1.0f);
+        positions.insert(positions.end(), {p.x, p.y, p.z});
+        colors.insert(colors.end(),
+                      {instance_colors[i].r, instance_colors[i].g, instance_colors[i].b});
+      }
+      for (uint32_t index : unit.indices) triangles.push_back(base + index);
     }
-    glVertexAttribPointer(kInstanceColorAttribute, 3, GL_FLOAT, GL_FALSE, instance_stride,
-                          reinterpret_cast<void*>(16 * sizeof(float)));
-    glEnableVertexAttribArray(kInstanceColorAttribute);
-    glVertexAttribDivisor(kInstanceColorAttribute, 1);
-    glBindVertexArray(0);
+    mesh.set_geometry(positions, triangles);
+    mesh.set_colors(colors);
   }
 };
 
 Renderer::Renderer()
-    : sphere_(std::make_unique<InstancedShape>(unit_sphere(8, 14))),
-      cylinder_(std::make_unique<InstancedShape>(unit_cylinder(10))) {
-  for (const ShaderProgram* p : {&mesh_program_, &instanced_program_, &points_program_}) {
+    : spheres_{std::make_unique<ShapeBatch>(unit_sphere(5, 8)),
+               std::make_unique<ShapeBatch>(unit_sphere(8, 14)),
+               std::make_unique<ShapeBatch>(unit_sphere(14, 24))},
+      cylinders_(std::make_unique<ShapeBatch>(unit_cylinder(10))) {
+  for (const ShaderProgram* p : {&mesh_program_, &points_program_}) {
     p->use();
     p->set("u_colormap", kColormapUnit);
     p->set("u_bones", kBonesUnit);
@@ -271,36 +272,36 @@ void Renderer::draw_points(const GpuMesh& points, const PointStyle& style) {
   glDisable(GL_PROGRAM_POINT_SIZE);
 }
 
-void Renderer::draw_instances(InstancedShape& shape, std::span<const float> data, int count) {
-  if (count == 0) return;
-  const ShaderProgram& p = instanced_program_;
-  p.use();
-  p.set("u_view_projection", view_.view_projection());
-  set_light_uniforms(p);
-  p.set("u_lit", 1);
-  p.set("u_opacity", 1.0f);
-  set_color_uniforms(p, ColorSource::PerVertex, glm::vec3(1.0f), ScalarStyle{});
-  glBindVertexArray(shape.vao.id());
-  upload_buffer(shape.instances, GL_ARRAY_BUFFER, data.size_bytes(), data.data(), GL_STREAM_DRAW);
-  glDrawElementsInstanced(GL_TRIANGLES, shape.index_count, GL_UNSIGNED_INT, nullptr, count);
-  glBindVertexArray(0);
+void Renderer::draw_batch(ShapeBatch& batch, std::span<const glm::mat4> models,
+                          std::span<const glm::vec3> colors) {
+  if (models.empty()) return;
+  batch.build(models, colors);
+  MeshStyle style;
+  style.color_source = ColorSource::PerVertex;
+  draw_mesh(batch.mesh, style);
 }
 
 void Renderer::draw_spheres(std::span<const SphereInstance> spheres) {
-  std::vector<float> data;
-  data.reserve(spheres.size() * kInstanceFloats);
+  std::vector<glm::mat4> models;
+  std::vector<glm::vec3> colors;
+  // Tessellate for the largest sphere on screen: small joints need few triangles, and a
+  // software rasteriser pays for every one.
+  float largest_pixels = 0.0f;
+  const float pixels_per_unit =
+      0.5f * static_cast<float>(view_.viewport.y) * view_.projection[1][1];
   for (const auto& s : spheres) {
-    const glm::mat4 model =
-        glm::scale(glm::translate(glm::mat4(1.0f), s.center), glm::vec3(s.radius));
-    append_instance(data, model, s.color);
+    models.push_back(glm::scale(glm::translate(glm::mat4(1.0f), s.center), glm::vec3(s.radius)));
+    colors.push_back(s.color);
+    const float depth = std::max(glm::length(s.center - view_.eye), 1e-6f);
+    largest_pixels = std::max(largest_pixels, s.radius * pixels_per_unit / depth);
   }
-  draw_instances(*sphere_, data, static_cast<int>(spheres.size()));
+  const size_t level = largest_pixels < 12.0f ? 0 : largest_pixels < 40.0f ? 1 : 2;
+  draw_batch(*spheres_[level], models, colors);
 }
 
 void Renderer::draw_cylinders(std::span<const CylinderInstance> cylinders) {
-  std::vector<float> data;
-  data.reserve(cylinders.size() * kInstanceFloats);
-  int count = 0;
+  std::vector<glm::mat4> models;
+  std::vector<glm::vec3> colors;
   for (const auto& c : cylinders) {
     const glm::vec3 axis = c.to - c.from;
     const float length = glm::length(axis);
@@ -309,12 +310,11 @@ void Renderer::draw_cylinders(std::span<const CylinderInstance> cylinders) {
     const glm::vec3 helper = std::abs(z.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
     const glm::vec3 x = glm::normalize(glm::cross(helper, z));
     const glm::vec3 y = glm::cross(z, x);
-    const glm::mat4 model(glm::vec4(x * c.radius, 0.0f), glm::vec4(y * c.radius, 0.0f),
-                          glm::vec4(axis, 0.0f), glm::vec4(c.from, 1.0f));
-    append_instance(data, model, c.color);
-    ++count;
+    models.emplace_back(glm::vec4(x * c.radius, 0.0f), glm::vec4(y * c.radius, 0.0f),
+                        glm::vec4(axis, 0.0f), glm::vec4(c.from, 1.0f));
+    colors.push_back(c.color);
   }
-  draw_instances(*cylinder_, data, count);
+  draw_batch(*cylinders_, models, colors);
 }
 
 void Renderer::draw_lines(std::span<const LineVertex> segments) {

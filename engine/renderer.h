@@ -104,22 +104,23 @@ class Renderer {
   std::vector<float> skinned_positions(const GpuMesh& mesh, const BoneTexture& bones);
 
  private:
-  struct InstancedShape;
+  struct ShapeBatch;
   void set_color_uniforms(const ShaderProgram& program, ColorSource source, const glm::vec3& color,
                           const ScalarStyle& scalar);
-  void draw_instances(InstancedShape& shape, std::span<const float> instance_data, int count);
+  void draw_batch(ShapeBatch& batch, std::span<const glm::mat4> models,
+                  std::span<const glm::vec3> colors);
   void set_light_uniforms(const ShaderProgram& program) const;
 
   ViewParams view_;
   ShaderProgram mesh_program_{"mesh.vert", "mesh.frag"};
-  ShaderProgram instanced_program_{"instanced.vert", "mesh.frag"};
   ShaderProgram points_program_{"points.vert", "points.frag"};
   ShaderProgram lines_program_{"lines.vert", "lines.frag"};
   ShaderProgram background_program_{"background.vert", "background.frag"};
   ShaderProgram screen_program_{"screen.vert", "lines.frag"};
   std::unique_ptr<ShaderProgram> feedback_program_;  // built on first use
   std::unique_ptr<RenderTarget> feedback_target_;
-  std::unique_ptr<InstancedShape> sphere_, cylinder_;
+  std::unique_ptr<ShapeBatch> spheres_[3];  // coarse to fine, chosen by size on screen
+  std::unique_ptr<ShapeBatch> cylinders_;
   std::vector<GlObject> colormap_textures_;
   GlObject empty_vao_{GlObjectKind::VertexArray};
   GlObject lines_vao_{GlObjectKind::VertexArray}, lines_buffer_{GlObjectKind::Buffer};

@@ -16,7 +16,7 @@ namespace {
 TEST(EngineShaders, EveryShaderFileIsEmbedded) {
   const auto names = shader_names();
   const std::set<std::string> found(names.begin(), names.end());
-  for (const char* name : {"mesh.vert", "mesh.frag", "instanced.vert", "points.vert", "points.frag",
+  for (const char* name : {"mesh.vert", "mesh.frag", "points.vert", "points.frag",
                            "lines.vert", "lines.frag", "background.vert", "background.frag"})
     EXPECT_TRUE(found.count(name)) << name;
   for (auto name : names) {
