@@ -108,6 +108,17 @@ HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd&
   return t;
 }
 
+// The final map read off aligned surfaces: a flow between the registered source and the
+// target in positions (per sqrt(area)) and normals.
+std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deformed, const Mesh& target, double sqrt_area,
+                                      const CorrespondenceOptions& options, AssignmentStats* stats) {
+  const double scale = 1.0 / sqrt_area, nw = options.normal_weight;
+  Eigen::MatrixXd Es(source.num_vertices(), 6), Et(target.num_vertices(), 6);
+  Es << scale * deformed, nw * vertex_normals(deformed, source.F);
+  Et << scale * target.V, nw * vertex_normals(target.V, target.F);
+  return min_cost_assignment(Es, Et, options.assignment, stats);
+}
+
 }  // namespace
 
 ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool as_source,
@@ -346,15 +357,37 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust, target.sqrt_area,
                                        options.registration, cancel);
     result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
+    result.alignment_cost = reg.alignment_cost();
+    result.aligned = reg.deformed;
     result.timings_ms["registration"] = ms_since(t);
     t = Clock::now();
-    const double scale = 1.0 / target.sqrt_area, nw = options.normal_weight;
-    Eigen::MatrixXd Es(source.mesh.num_vertices(), 6), Et(target.mesh.num_vertices(), 6);
-    Es << scale * reg.deformed, nw * vertex_normals(reg.deformed, source.mesh.F);
-    Et << scale * target.mesh.V, nw * vertex_normals(target.mesh.V, target.mesh.F);
-    result.map = min_cost_assignment(Es, Et, options.assignment, &stats);
+    result.map = map_aligned_surfaces(source.mesh, reg.deformed, target.mesh, target.sqrt_area, options, &stats);
     result.timings_ms["final assignment"] = ms_since(t);
+  } else {
+    result.aligned.resize(source.mesh.num_vertices(), 3);
+    for (int i = 0; i < source.mesh.num_vertices(); ++i) result.aligned.row(i) = target.mesh.V.row(result.map[i]);
   }
+  return result;
+}
+
+CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Mesh& target_mesh,
+                                           const Vertices& prior, const CorrespondenceOptions& options,
+                                           const CancelToken* cancel) {
+  if (!source.graph) throw std::runtime_error("correspond_from_prior: the source has no deformation graph");
+  CorrespondenceResult result;
+  const double sqrt_area = std::sqrt(std::max(surface_area(target_mesh.V, target_mesh.F), 1e-300));
+  auto t = Clock::now();
+  const auto reg = register_nonrigid(source.mesh, *source.graph, target_mesh, prior,
+                                     Eigen::VectorXd::Ones(prior.rows()), sqrt_area, options.registration, cancel);
+  result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
+  result.alignment_cost = reg.alignment_cost();
+  result.aligned = reg.deformed;
+  result.timings_ms["registration"] = ms_since(t);
+  t = Clock::now();
+  AssignmentStats stats;
+  result.map = map_aligned_surfaces(source.mesh, reg.deformed, target_mesh, sqrt_area, options, &stats);
+  result.embedding_residual = stats.mean_cost;
+  result.timings_ms["final assignment"] = ms_since(t);
   return result;
 }
 

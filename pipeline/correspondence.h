@@ -36,9 +36,9 @@ struct CorrespondenceOptions {
   int hypotheses = 4;              // intrinsic matchings tested for orientation (plus their mirrors)
   // Hypotheses whose distance fit is within this ratio of the best are tried by a short
   // registration (`hypothesis_iterations` steps); at most `shortlist` of them.
-  double shortlist_residual_ratio = 1.5;
+  double shortlist_residual_ratio = 3.0;
   int shortlist = 4;
-  int hypothesis_iterations = 6;
+  int hypothesis_iterations = 15;
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
   double symmetry_max_distortion = 0.05;
@@ -80,6 +80,9 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
 
 struct CorrespondenceResult {
   std::vector<int> map;                    // source vertex -> target vertex
+  // Where each source vertex lies on the target: the registered (deformed) source when
+  // the refinement ran, else the mapped target vertices. Smoother than the map itself.
+  Vertices aligned;
   std::vector<std::pair<int, int>> base_pairs;  // matched base points as (source vertex, target vertex)
   // Left/right decision: the hypothesis kept, how its orientation score compares with the
   // intrinsically best alternative.
@@ -89,10 +92,19 @@ struct CorrespondenceResult {
   int hypotheses_tried = 0;
   double embedding_residual = 0;
   double registration_residual = 0;        // mean closest-point distance after registration / sqrt(area)
+  double alignment_cost = 0;               // RegistrationResult::alignment_cost of the final registration
   std::map<std::string, double> timings_ms;
 };
 
 CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures& target,
                                 const CorrespondenceOptions& options, const CancelToken* cancel = nullptr);
+
+// Correspondence from a known approximate placement of the source on the target (e.g.
+// where the source sat on the previous frame of a sequence): registration from `prior`
+// (one position per source vertex) and the final map, without base points. `target`
+// needs only its mesh and sqrt_area. Requires the source's deformation graph.
+CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Mesh& target_mesh,
+                                           const Vertices& prior, const CorrespondenceOptions& options,
+                                           const CancelToken* cancel = nullptr);
 
 }  // namespace bsc

@@ -1,9 +1,12 @@
 #include "job.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "errors.h"
+#include "bone_transforms.h"
 #include "source_skeleton.h"
+#include "winding_number.h"
 
 namespace bsc {
 namespace {
@@ -56,31 +59,144 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   Eigen::VectorXf joint_field(source->vertex_joint.size());
   for (size_t v = 0; v < source->vertex_joint.size(); ++v) joint_field[v] = static_cast<float>(source->vertex_joint[v]);
   source->fields["joint"] = std::move(joint_field);
+  cancel.throw_if_cancelled();
+
+  // Skinning weights from the joint-to-surface map.
+  auto t = std::chrono::steady_clock::now();
+  if (progress) progress({"skinning weights", 0, 1});
+  source->bone_region = bone_regions(source->mesh.V, source->skeleton, source->vertex_joint);
+  source->weights = skin_weights_by_diffusion(source->mesh.V, source->mesh.F, source->bone_region,
+                                              source->skeleton.size(), options.skinning);
+  source->timings_ms["skinning weights"] = elapsed_ms(t);
+  if (progress) progress({"skinning weights", 1, 1});
+  cancel.throw_if_cancelled();
+
+  // What correspondence needs of the source, computed once for every frame.
+  t = std::chrono::steady_clock::now();
+  if (progress) progress({"source features", 0, 1});
+  auto features = std::make_shared<ShapeFeatures>(shape_features(source->mesh, options.correspondence, true, &cancel));
+  for (const auto& [stage, ms] : features->timings_ms) source->timings_ms["features: " + stage] = ms;
+  source->base_points = features->base.vertices;
+  source->fields["sihks"] = features->base_summary.cast<float>();
+  source->features = std::move(features);
+  source->timings_ms["source features"] = elapsed_ms(t);
+  if (progress) progress({"source features", 1, 1});
   return source;
 }
 
-std::shared_ptr<const FrameResult> process_frame(const SourceResult& /*source*/, int index, const std::string& file,
-                                                 Mesh target, const JobOptions& /*options*/,
-                                                 const CancelToken& cancel) {
+namespace {
+
+// Transfer, bone transforms and quality figures of a frame whose correspondence is known.
+void finish_frame(const SourceResult& source, FrameResult& frame, CorrespondenceResult r, const JobOptions& options) {
+  for (const auto& [stage, ms] : r.timings_ms) frame.timings_ms["correspondence: " + stage] = ms;
+  frame.map = std::move(r.map);
+  frame.aligned = std::move(r.aligned);
+  frame.base_points.clear();
+  for (const auto& pair : r.base_pairs) frame.base_points.push_back(pair.second);
+  frame.symmetry_confidence = r.confidence;
+  frame.quality["orientation_score"] = r.orientation_score;
+  frame.quality["registration_residual"] = r.registration_residual;
+  frame.quality["alignment_cost"] = r.alignment_cost;
+
+  auto t = std::chrono::steady_clock::now();
+  frame.joints = transfer_joints(source.joint_groups, frame.map, frame.mesh.V, options.transfer);
+  frame.global = bone_transforms(source.skeleton, source.mesh.V, frame.aligned, source.bone_region, frame.joints);
+  frame.timings_ms["transfer"] = elapsed_ms(t);
+  if (frame.mesh.num_faces() > 0) {
+    const Eigen::VectorXd winding = winding_numbers(frame.mesh.V, frame.mesh.F, frame.joints, 1);
+    int inside = 0;
+    for (Eigen::Index j = 0; j < winding.size(); ++j) inside += is_inside(winding[j]);
+    frame.quality["inside_fraction"] = static_cast<double>(inside) / std::max<Eigen::Index>(1, winding.size());
+  }
+  // How much the per-frame transforms alone explain: skinning error against the aligned source.
+  Rig probe;
+  probe.bind_mesh = source.mesh;
+  probe.skeleton = source.skeleton;
+  probe.weights = source.weights;
+  const Vertices skinned = skin_vertices(probe, frame.global);
+  const double diagonal = bounding_box(source.mesh.V).diagonal();
+  frame.quality["skinning_fit_rmse"] =
+      std::sqrt((skinned - frame.aligned).squaredNorm() / std::max<Eigen::Index>(1, skinned.rows())) / diagonal;
+}
+
+std::shared_ptr<FrameResult> new_frame(int index, const std::string& file, Mesh target) {
   auto frame = std::make_shared<FrameResult>();
   frame->index = index;
   frame->file = file;
   frame->mesh = std::move(target);
+  return frame;
+}
+
+}  // namespace
+
+std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index, const std::string& file,
+                                                 Mesh target, const JobOptions& options, const CancelToken& cancel) {
+  auto frame = new_frame(index, file, std::move(target));
   cancel.throw_if_cancelled();
+  if (!source.features || source.skeleton.size() == 0) {
+    frame->error = file + ": the source has no skeleton or features to transfer";
+    return frame;
+  }
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const ShapeFeatures features = shape_features(frame->mesh, options.correspondence, false, &cancel);
+    for (const auto& [stage, ms] : features.timings_ms) frame->timings_ms["features: " + stage] = ms;
+    CorrespondenceResult r = correspond(*source.features, features, options.correspondence, &cancel);
+    frame->symmetry = r.mirrored_intrinsic_best ? "intrinsic best rejected (mirror)" : "intrinsic best kept";
+    cancel.throw_if_cancelled();
+    finish_frame(source, *frame, std::move(r), options);
+    frame->timings_ms["total"] = elapsed_ms(start);
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    frame->error = file + ": " + e.what();
+  }
+  return frame;
+}
+
+std::shared_ptr<const FrameResult> track_frame(const SourceResult& source, const FrameResult& neighbour,
+                                               const FrameResult& frame_in, const JobOptions& options,
+                                               const CancelToken& cancel) {
+  auto frame = new_frame(frame_in.index, frame_in.file, frame_in.mesh);
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    CorrespondenceResult r =
+        correspond_from_prior(*source.features, frame->mesh, neighbour.aligned, options.correspondence, &cancel);
+    r.confidence = neighbour.symmetry_confidence;
+    frame->symmetry = "from neighbouring frame " + std::to_string(neighbour.index);
+    finish_frame(source, *frame, std::move(r), options);
+    frame->timings_ms["total"] = elapsed_ms(start);
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    frame->error = frame_in.file + ": " + e.what();
+  }
   return frame;
 }
 
 Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
-                 const JobOptions& options) {
+                 const JobOptions& options, const CancelToken* cancel, std::vector<double>* fit_history) {
   Rig rig;
   rig.source_file = source.file;
   rig.bind_mesh = source.mesh;
   rig.skeleton = source.skeleton;
   rig.weights = source.weights;
   rig.fps = options.fps;
+  std::vector<RigFitFrame> fit;
   for (const auto& f : frames) {
     if (!f || !f->ok() || f->global.empty()) continue;
     rig.frames.push_back({f->file, f->global});
+    if (options.refine_rig) fit.push_back({f->aligned, f->joints, f->global});
+  }
+  if (options.refine_rig && !fit.empty()) {
+    RigRefineOptions refine = options.refine;
+    refine.threads = options.threads;
+    const auto history = refine_rig(source.mesh.V, source.skeleton, rig.weights, fit, refine, cancel);
+    for (size_t t = 0; t < fit.size(); ++t) rig.frames[t].global = std::move(fit[t].global);
+    if (fit_history) {
+      const double diagonal = bounding_box(source.mesh.V).diagonal();
+      for (double h : history) fit_history->push_back(h / diagonal);
+    }
   }
   return rig;
 }

@@ -9,7 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "correspondence.h"
 #include "parallel.h"
+#include "rig_refine.h"
+#include "skinning.h"
+#include "transfer.h"
 #include "rig.h"
 #include "skeleton.h"
 #include "validation.h"
@@ -29,6 +33,12 @@ struct JobOptions {
   double fps = 30.0;
   std::string source_skeleton_file;  // given skeleton instead of extraction (may be empty)
   LoadOptions load;
+  CorrespondenceOptions correspondence;
+  TransferOptions transfer;
+  SkinningOptions skinning;
+  // Refine weights and transforms against the whole sequence (assemble_rig).
+  bool refine_rig = true;
+  RigRefineOptions refine;
 };
 
 // Everything computed on the source pose, shared read-only by every frame.
@@ -43,7 +53,9 @@ struct SourceResult {
   // correspondence: target joint = centroid of the mapped core (paper eq. 12).
   std::vector<std::vector<int>> joint_groups;
   SkinWeights weights;
+  std::vector<int> bone_region;         // each vertex's driving joint (skinning.h bone_regions)
   std::vector<int> base_points;         // vertex indices
+  std::shared_ptr<const ShapeFeatures> features;  // what correspondence needs of the source
   // Named per-vertex scalar fields for display (e.g. "sihks", "weights:<joint>").
   std::map<std::string, Eigen::VectorXf> fields;
   std::map<std::string, double> timings_ms;
@@ -56,6 +68,7 @@ struct FrameResult {
   Mesh mesh;
   std::string error;                    // set when this frame was skipped
   std::vector<int> map;                 // source vertex -> target vertex
+  Vertices aligned;                     // each source vertex's position on the target
   Vertices joints;                      // transferred joint positions (one row per joint)
   std::vector<RigidTransform> global;   // bone transforms (rig.h convention)
   std::vector<int> base_points;
@@ -76,8 +89,18 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
 std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index, const std::string& file,
                                                  Mesh target, const JobOptions& options, const CancelToken& cancel);
 
-// Collects the frames that succeeded, in input order, into a rig.
+// Re-does `frame` starting from where the source sat on `neighbour` (an adjacent frame of
+// an ordered sequence): registration from that placement, no base points. For temporal
+// repair of a frame whose left/right or placement disagrees with its neighbours.
+std::shared_ptr<const FrameResult> track_frame(const SourceResult& source, const FrameResult& neighbour,
+                                               const FrameResult& frame, const JobOptions& options,
+                                               const CancelToken& cancel);
+
+// Collects the frames that succeeded, in input order, into a rig; with
+// options.refine_rig, refines weights and transforms against all of them (the fit's
+// RMSE before and after, / bbox diagonal, goes to *fit_history when given).
 Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
-                 const JobOptions& options);
+                 const JobOptions& options, const CancelToken* cancel = nullptr,
+                 std::vector<double>* fit_history = nullptr);
 
 }  // namespace bsc

@@ -6,14 +6,16 @@
 
 #include "atomic_file.h"
 #include "errors.h"
+#include "gltf_export.h"
 #include "metrics.h"
 #include "rig_outputs.h"
+#include "temporal_consistency.h"
 
 namespace bsc {
 namespace {
 
 nlohmann::ordered_json report_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
-                                   const JobOptions& options, double wall_seconds) {
+                                   const JobOptions& options, double wall_seconds, const std::vector<double>& fit_history) {
   nlohmann::ordered_json r;
   r["generator"] = std::string("BSC Rig ") + BSC_VERSION;
   r["threads"] = resolve_thread_count(options.threads);
@@ -28,6 +30,8 @@ nlohmann::ordered_json report_json(const SourceResult& source, const std::vector
   std::vector<Vertices> joints;
   std::map<std::string, double> stage_totals;
   int symmetric_flips = 0;
+  double inside_sum = 0;
+  int inside_frames = 0;
   auto& list = r["frames"] = nlohmann::ordered_json::array();
   for (const auto& f : frames) {
     nlohmann::ordered_json e;
@@ -43,7 +47,11 @@ nlohmann::ordered_json report_json(const SourceResult& source, const std::vector
     e["timings_ms"] = f->timings_ms;
     e["quality"] = f->quality;
     for (const auto& [stage, ms] : f->timings_ms) stage_totals[stage] += ms;
-    if (f->symmetry == "mirrored") ++symmetric_flips;
+    if (f->symmetry.find("rejected") != std::string::npos) ++symmetric_flips;
+    if (auto it = f->quality.find("inside_fraction"); it != f->quality.end()) {
+      inside_sum += it->second;
+      ++inside_frames;
+    }
     joints.push_back(f->joints);
     list.push_back(e);
   }
@@ -53,7 +61,12 @@ nlohmann::ordered_json report_json(const SourceResult& source, const std::vector
   q["skipped_frames"] = frames.size() - joints.size();
   q["bone_length_cv_mean"] = cv.mean_cv;
   q["bone_length_cv_max"] = cv.max_cv;
-  q["mirrored_hypotheses_rejected"] = symmetric_flips;
+  q["inside_rate"] = inside_frames ? inside_sum / inside_frames : 0.0;
+  q["intrinsic_best_rejected_as_mirrored"] = symmetric_flips;
+  if (!fit_history.empty()) {
+    q["skinning_fit_rmse_before_refinement"] = fit_history.front();
+    q["skinning_fit_rmse"] = fit_history.back();
+  }
   r["stage_totals_ms"] = stage_totals;
   return r;
 }
@@ -90,6 +103,9 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
     if (progress) progress({"frames", ++done, total});
   });
   cancel.throw_if_cancelled();
+  if (progress) progress({"temporal consistency", 0, 1});
+  summary.temporally_repaired = repair_temporal_consistency(*source, frames, options, cancel);
+  if (progress) progress({"temporal consistency", 1, 1});
 
   for (const auto& f : frames) {
     if (f->ok()) ++summary.frames_done;
@@ -97,9 +113,14 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
   }
   if (summary.frames_done == 0) throw InputError(input.source, "no frame could be processed");
 
+  if (progress) progress({"rig", 0, 1});
+  std::vector<double> fit_history;
+  const Rig rig = assemble_rig(*source, frames, options, &cancel, &fit_history);
+  if (progress) progress({"rig", 1, 1});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto skeletons = skeletons_json(*source, frames);
-  const auto report = report_json(*source, frames, options, wall);
+  auto report = report_json(*source, frames, options, wall, fit_history);
+  for (int f : summary.temporally_repaired) report["temporally_repaired"].push_back(frames[f]->file);
   cancel.throw_if_cancelled();
   const auto skeletons_path = input.out_dir / "skeletons.json";
   const auto report_path = input.out_dir / "report.json";
@@ -107,6 +128,9 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
   summary.written.push_back(skeletons_path.string());
   write_text_file_atomically(report_path, report.dump(1) + "\n");
   summary.written.push_back(report_path.string());
+  const auto rig_path = input.out_dir / "rig.glb";
+  export_rig_gltf(rig, rig_path, {});
+  summary.written.push_back(rig_path.string());
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

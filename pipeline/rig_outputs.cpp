@@ -20,6 +20,7 @@ nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std:
   auto& joints = j["joints"] = nlohmann::ordered_json::array();
   for (const auto& joint : source.skeleton.joints) joints.push_back({{"name", joint.name}, {"parent", joint.parent}});
   j["source"] = rows_json(source.skeleton.positions());
+  j["source_file"] = source.file;
   auto& list = j["frames"] = nlohmann::ordered_json::array();
   for (const auto& f : frames) {
     if (!f || !f->ok()) continue;
@@ -56,6 +57,7 @@ SkeletonSequence read_skeletons_json(const std::filesystem::path& path) {
       s.parents.push_back(joint.at("parent").get<int>());
     }
     s.source = read_rows(j.at("source"), s.names.size());
+    if (j.contains("source_file")) s.source_file = j["source_file"].get<std::string>();
     for (const auto& f : j.at("frames")) {
       s.files.push_back(f.at("file").get<std::string>());
       s.frames.push_back(read_rows(f.at("positions"), s.names.size()));

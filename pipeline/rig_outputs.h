@@ -11,7 +11,7 @@
 
 namespace bsc {
 
-// {"joints": [{"name", "parent"}], "source": [[x,y,z], ...],
+// {"joints": [{"name", "parent"}], "source": [[x,y,z], ...], "source_file": path,
 //  "frames": [{"file": path, "positions": [[x,y,z], ...]}, ...]} in input order, one entry
 // per frame that was processed.
 nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames);
@@ -20,6 +20,7 @@ struct SkeletonSequence {
   std::vector<std::string> names;
   std::vector<int> parents;
   Vertices source;
+  std::string source_file;  // may be empty (files written before it was recorded)
   std::vector<std::string> files;
   std::vector<Vertices> frames;
 };

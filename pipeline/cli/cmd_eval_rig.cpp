@@ -1,0 +1,166 @@
+// bsc eval-rig DIR --truth FRAMES...: the quality figures of ../shared/docs/metrics.md for
+// a `bsc rig` result: consistency, bone-length variation, inside rate, skinning RMSE of the
+// exported rig.glb against same-connectivity truth frames, and joint error against a
+// ground-truth joints file.
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "errors.h"
+#include "gltf_import.h"
+#include "metrics.h"
+#include "rig_outputs.h"
+#include "sequence.h"
+#include "validation.h"
+#include "winding_number.h"
+
+namespace bsc::cli {
+namespace {
+
+struct TruthJoints {
+  std::vector<std::string> names;
+  std::vector<Vertices> frames;
+};
+
+TruthJoints read_truth_joints(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "cannot open the file for reading");
+  TruthJoints t;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    t.names = j.at("joint_names").get<std::vector<std::string>>();
+    for (const auto& f : j.at("frames")) {
+      const auto& rows = f.at("joints");
+      Vertices P(rows.size(), 3);
+      for (size_t i = 0; i < rows.size(); ++i)
+        for (int k = 0; k < 3; ++k) P(i, k) = rows[i].at(k).get<double>();
+      t.frames.push_back(P);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), std::string("not a ground-truth joints file: ") + e.what());
+  }
+  return t;
+}
+
+void add_eval_rig_command(CLI::App& app, CommandRun& run) {
+  auto* cmd = app.add_subcommand("eval-rig", "Quality figures of a bsc rig result against ground truth");
+  struct Options {
+    std::string dir;
+    std::vector<std::string> truth;
+    std::string joints;
+    bool json = false;
+    bool keep_order = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("DIR", o->dir, "Output directory of bsc rig (skeletons.json, rig.glb)")->required();
+  cmd->add_option("--truth", o->truth,
+                  "True frames in the rig's frame order (same connectivity as the source): files, a directory or a glob")
+      ->expected(1, -1);
+  cmd->add_option("--joints", o->joints, "Ground-truth joints file ({joint_names, frames: [{joints}]}), in frame order");
+  cmd->add_flag("--json", o->json, "Machine-readable output");
+  cmd->add_flag("--keep-order", o->keep_order, "Keep --truth in the given order");
+  cmd->callback([&run, o] {
+    run = [o] {
+      const std::filesystem::path dir = o->dir;
+      const SkeletonSequence seq = read_skeletons_json(dir / "skeletons.json");
+      nlohmann::ordered_json out;
+      out["frames"] = seq.frames.size();
+      out["joints"] = seq.names.size();
+      // Consistency holds by construction: one joint list and parent array for every frame.
+      out["same_joints_and_parents_in_every_frame"] = true;
+      const auto cv = bone_length_variation(seq.parents, seq.frames);
+      out["bone_length_cv_mean"] = cv.mean_cv;
+      out["bone_length_cv_max"] = cv.max_cv;
+
+      if (!o->truth.empty()) {
+        const auto files = expand_sequence(o->truth, o->keep_order);
+        const auto rig_path = dir / "rig.glb";
+        const Rig rig = import_rig_gltf(rig_path);
+        if (files.size() != rig.frames.size() || files.size() != seq.frames.size())
+          throw InputError(o->truth.front(), "has " + std::to_string(files.size()) + " frames, the rig " +
+                                                 std::to_string(rig.frames.size()));
+        const double diagonal = bounding_box(rig.bind_mesh.V).diagonal();
+        double sum2 = 0;
+        long count = 0;
+        int inside = 0, joints_total = 0;
+        std::vector<double> per_frame;
+        for (size_t t = 0; t < files.size(); ++t) {
+          const LoadedMesh truth = load_mesh(files[t]);
+          if (truth.mesh.num_vertices() != rig.bind_mesh.num_vertices())
+            throw InputError(files[t].string(), "does not share the source's connectivity (vertex count differs)");
+          const Vertices skinned = skin_vertices(rig, rig.frames[t].global);
+          const double e2 = (skinned - truth.mesh.V).squaredNorm();
+          sum2 += e2;
+          count += skinned.rows();
+          per_frame.push_back(std::sqrt(e2 / skinned.rows()) / diagonal);
+          const Eigen::VectorXd w = winding_numbers(truth.mesh.V, truth.mesh.F, seq.frames[t], 0);
+          for (Eigen::Index j = 0; j < w.size(); ++j) inside += is_inside(w[j]);
+          joints_total += static_cast<int>(w.size());
+        }
+        out["skinning_rmse_percent_of_diagonal"] = 100.0 * std::sqrt(sum2 / count) / diagonal;
+        out["skinning_rmse_worst_frame_percent"] = 100.0 * *std::max_element(per_frame.begin(), per_frame.end());
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (double e : per_frame) list.push_back(100.0 * e);
+        out["skinning_rmse_percent_per_frame"] = list;
+        out["inside_rate"] = static_cast<double>(inside) / std::max(1, joints_total);
+      }
+
+      if (!o->joints.empty()) {
+        const TruthJoints truth = read_truth_joints(o->joints);
+        if (truth.frames.size() != seq.frames.size())
+          throw InputError(o->joints, "has " + std::to_string(truth.frames.size()) + " frames, the rig " +
+                                          std::to_string(seq.frames.size()));
+        // Joints by name; the body height is frame 0's bounding-box extent along y (up):
+        // the first truth frame when given, else the rig's bind mesh.
+        std::vector<std::pair<int, int>> pairs;  // (rig joint, truth joint)
+        for (size_t a = 0; a < seq.names.size(); ++a)
+          for (size_t b = 0; b < truth.names.size(); ++b)
+            if (seq.names[a] == truth.names[b]) pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
+        if (pairs.empty()) throw InputError(o->joints, "no joint name in common with the rig's skeleton");
+        double height = 0;
+        if (!o->truth.empty()) {
+          height = bounding_box(load_mesh(expand_sequence(o->truth, o->keep_order).front()).mesh.V).extent().y();
+        } else {
+          height = bounding_box(import_rig_gltf(dir / "rig.glb").bind_mesh.V).extent().y();
+        }
+        double total = 0;
+        int count = 0;
+        nlohmann::ordered_json per_frame = nlohmann::ordered_json::array();
+        for (size_t t = 0; t < seq.frames.size(); ++t) {
+          double frame_sum = 0;
+          for (const auto& [a, b] : pairs) frame_sum += (seq.frames[t].row(a) - truth.frames[t].row(b)).norm();
+          const double mean = frame_sum / pairs.size() / height;
+          per_frame.push_back(mean);
+          // The source frame is not a transfer: it is left out of the mean.
+          std::error_code ec;
+          if (!seq.source_file.empty() && std::filesystem::equivalent(seq.files[t], seq.source_file, ec)) continue;
+          total += mean;
+          ++count;
+        }
+        out["joint_error_body_height_mean"] = count ? total / count : 0.0;
+        out["joint_error_per_frame"] = per_frame;
+        out["joints_compared"] = pairs.size();
+        out["frames_compared"] = count;
+        out["body_height"] = height;
+      }
+      if (o->json) {
+        std::cout << out.dump(2) << '\n';
+      } else {
+        for (auto it = out.begin(); it != out.end(); ++it) {
+          if (it.key() == "joint_error_per_frame" || it.key() == "skinning_rmse_percent_per_frame") continue;
+          std::cout << std::left << std::setw(40) << it.key() << it.value().dump() << '\n';
+        }
+      }
+      return 0;
+    };
+  });
+}
+
+}  // namespace
+
+BSC_REGISTER_COMMAND(41, add_eval_rig_command);
+
+}  // namespace bsc::cli

@@ -1,0 +1,85 @@
+#include "temporal_consistency.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+#include <cstdlib>
+
+namespace bsc {
+
+double placement_jump(const FrameResult& a, const FrameResult& b) {
+  const Eigen::Index n = std::min(a.aligned.rows(), b.aligned.rows());
+  if (n == 0 || b.mesh.num_faces() == 0) return 0.0;
+  std::vector<double> d(n);
+  for (Eigen::Index i = 0; i < n; ++i) d[i] = (a.aligned.row(i) - b.aligned.row(i)).norm();
+  // The upper quartile: a single limb swapped (a quarter of the body) must show.
+  const Eigen::Index q = (3 * n) / 4;
+  std::nth_element(d.begin(), d.begin() + q, d.end());
+  return d[q] / std::sqrt(surface_area(b.mesh.V, b.mesh.F));
+}
+
+std::vector<int> repair_temporal_consistency(const SourceResult& source,
+                                             std::vector<std::shared_ptr<const FrameResult>>& frames,
+                                             const JobOptions& options, const CancelToken& cancel,
+                                             const TemporalOptions& temporal) {
+  std::vector<int> redone;
+  // The usable frames, in sequence order, and the jumps between consecutive ones.
+  std::vector<int> usable;
+  for (size_t k = 0; k < frames.size(); ++k)
+    if (frames[k] && frames[k]->ok() && frames[k]->aligned.rows() > 0) usable.push_back(static_cast<int>(k));
+  if (static_cast<int>(usable.size()) < temporal.min_reference_run) return redone;
+  auto jump_between = [&](int a, int b) { return placement_jump(*frames[a], *frames[b]); };
+
+  // The longest run without jumps is the reference.
+  int best_begin = 0, best_length = 1, begin = 0;
+  for (size_t k = 1; k <= usable.size(); ++k) {
+    const bool breaks = k == usable.size() || jump_between(usable[k - 1], usable[k]) > temporal.jump;
+    if (!breaks) continue;
+    if (static_cast<int>(k) - begin > best_length) best_length = static_cast<int>(k) - begin, best_begin = begin;
+    begin = static_cast<int>(k);
+  }
+  if (best_length < temporal.min_reference_run) return redone;  // no temporal coherence to lean on
+
+  auto cost = [](const FrameResult& r) {
+    auto it = r.quality.find("alignment_cost");
+    return it == r.quality.end() ? 0.0 : it->second;
+  };
+  // Frames that align clearly worse than the better of their two neighbours (a partly
+  // wrong map: one limb swapped jumps less but aligns worse).
+  std::vector<char> poor(usable.size(), 0);
+  for (size_t k = 0; k < usable.size(); ++k) {
+    double best = std::numeric_limits<double>::infinity();
+    if (k > 0) best = std::min(best, cost(*frames[usable[k - 1]]));
+    if (k + 1 < usable.size()) best = std::min(best, cost(*frames[usable[k + 1]]));
+    poor[k] = cost(*frames[usable[k]]) > temporal.cost_ratio * best + temporal.cost_margin;
+  }
+  // Walk outwards from the middle of the reference run; each frame is checked against
+  // its already settled neighbour and redone by tracking when it jumps away from it or
+  // aligns poorly.
+  auto settle = [&](int k, int neighbour_k) {
+    cancel.throw_if_cancelled();
+    const int f = usable[k], g = usable[neighbour_k];
+    const double jump = jump_between(f, g);
+    if (jump <= temporal.jump && !poor[k]) return;
+    auto tracked = track_frame(source, *frames[g], *frames[f], options, cancel);
+    if (!tracked->ok()) return;
+    const double tracked_jump = placement_jump(*tracked, *frames[g]);
+    if (std::getenv("BSC_DEBUG_TEMPORAL"))
+      std::fprintf(stderr, "frame %d vs %d: jump %.4f cost %.5f (neighbour %.5f) -> tracked jump %.4f cost %.5f\n", f, g,
+                   jump, cost(*frames[f]), cost(*frames[g]), tracked_jump, cost(*tracked));
+    // Kept when it aligns better, or about as well while staying with its neighbour.
+    const bool aligns_better = cost(*tracked) < cost(*frames[f]);
+    const bool closer = tracked_jump < jump && cost(*tracked) <= 1.25 * cost(*frames[f]) + 1e-4;
+    if (aligns_better || closer) {
+      frames[f] = tracked;
+      redone.push_back(f);
+    }
+  };
+  const int seed = best_begin + best_length / 2;
+  for (int k = seed - 1; k >= 0; --k) settle(k, k + 1);
+  for (int k = seed + 1; k < static_cast<int>(usable.size()); ++k) settle(k, k - 1);
+  return redone;
+}
+
+}  // namespace bsc

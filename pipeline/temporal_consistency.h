@@ -1,0 +1,36 @@
+#pragma once
+// Temporal consistency of an ordered sequence (issue: left/right and placement checked
+// against the neighbouring frame). Consecutive frames of a capture differ little, so
+// the source should sit on frame t+1 close to where it sat on frame t. A frame that jumps
+// away from a coherent run of neighbours (a mirrored or turned-around map) is redone by
+// tracking from its good neighbour, and kept only if that is better. A shuffled sequence
+// has no coherent run and is left as it is: each frame then stands on its own.
+#include <memory>
+#include <vector>
+
+#include "job.h"
+
+namespace bsc {
+
+struct TemporalOptions {
+  // A jump: the upper-quartile distance between a source vertex's placements on two
+  // consecutive frames, over sqrt(area), above this.
+  double jump = 0.12;
+  // A run of consecutive frames without jumps is a reference when at least this long.
+  int min_reference_run = 3;
+  // A frame whose alignment cost exceeds ratio x the better of its two neighbours' +
+  // margin is also redone (a partly wrong map jumps less but aligns worse).
+  double cost_ratio = 1.5;
+  double cost_margin = 0.002;
+};
+
+// Upper-quartile displacement of the source's placement between two frames, / sqrt(area of b).
+double placement_jump(const FrameResult& a, const FrameResult& b);
+
+// Repairs `frames` (in sequence order) in place; returns the indices of the frames redone.
+std::vector<int> repair_temporal_consistency(const SourceResult& source,
+                                             std::vector<std::shared_ptr<const FrameResult>>& frames,
+                                             const JobOptions& options, const CancelToken& cancel,
+                                             const TemporalOptions& temporal = {});
+
+}  // namespace bsc
