@@ -377,8 +377,10 @@ CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Me
   CorrespondenceResult result;
   const double sqrt_area = std::sqrt(std::max(surface_area(target_mesh.V, target_mesh.F), 1e-300));
   auto t = Clock::now();
+  RegistrationOptions registration = options.registration;
+  registration.iterations = options.tracking_iterations;
   const auto reg = register_nonrigid(source.mesh, *source.graph, target_mesh, prior,
-                                     Eigen::VectorXd::Ones(prior.rows()), sqrt_area, options.registration, cancel);
+                                     Eigen::VectorXd::Ones(prior.rows()), sqrt_area, registration, cancel);
   result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
   result.alignment_cost = reg.alignment_cost();
   result.aligned = reg.deformed;

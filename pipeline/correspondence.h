@@ -46,6 +46,7 @@ struct CorrespondenceOptions {
   // read the final map off the aligned surfaces.
   bool register_surfaces = true;
   RegistrationOptions registration;
+  int tracking_iterations = 10;    // registration steps from a known placement (correspond_from_prior)
   // Spectral refinement (ZoomOut) of the BSC map on samples, before the registration.
   bool spectral_refinement = false;  // off: measured not to lower the error after registration
   int source_samples = 2000;       // farthest-point samples of the source

@@ -186,7 +186,14 @@ Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<c
   for (const auto& f : frames) {
     if (!f || !f->ok() || f->global.empty()) continue;
     rig.frames.push_back({f->file, f->global});
-    if (options.refine_rig) fit.push_back({f->aligned, f->joints, f->global});
+    if (options.refine_rig) {
+      RigFitFrame frame;
+      frame.targets = f->aligned;
+      frame.surface = f->mesh.num_faces() > 0 ? &f->mesh : nullptr;
+      frame.joints = f->joints;
+      frame.global = f->global;
+      fit.push_back(std::move(frame));
+    }
   }
   if (options.refine_rig && !fit.empty()) {
     RigRefineOptions refine = options.refine;

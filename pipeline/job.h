@@ -39,6 +39,17 @@ struct JobOptions {
   // Refine weights and transforms against the whole sequence (assemble_rig).
   bool refine_rig = true;
   RigRefineOptions refine;
+  // Joint positions reported per frame (skeletons.json): the rig's articulated joints
+  // (constant bone lengths, placed by the refined fit) or the raw transfer (centroids of
+  // the mapped joint groups, paper eq. 12).
+  enum class JointOutput { Rig, Transfer } joint_output = JointOutput::Rig;
+  // Sequences (run_rig_job): track each frame from the previous one where that aligns
+  // about as well as the previous frame did (ratio x its alignment cost + margin), and
+  // find every `tracking_recheck_every`-th frame on its own anyway.
+  bool tracking = false;  // off: surface alignment alone does not catch a drifting map (measured)
+  double tracking_cost_ratio = 2.0;
+  double tracking_cost_margin = 0.002;
+  int tracking_recheck_every = 12;
 };
 
 // Everything computed on the source pose, shared read-only by every frame.

@@ -10,6 +10,7 @@
 #include "metrics.h"
 #include "rig_outputs.h"
 #include "temporal_consistency.h"
+#include "winding_number.h"
 
 namespace bsc {
 namespace {
@@ -57,11 +58,12 @@ nlohmann::ordered_json report_json(const SourceResult& source, const std::vector
   }
   auto& q = r["quality"];
   const auto cv = bone_length_variation(source.skeleton.parents(), joints);
+  q["transfer_bone_length_cv_mean"] = cv.mean_cv;
+  q["transfer_bone_length_cv_max"] = cv.max_cv;
   q["frames"] = joints.size();
   q["skipped_frames"] = frames.size() - joints.size();
-  q["bone_length_cv_mean"] = cv.mean_cv;
-  q["bone_length_cv_max"] = cv.max_cv;
-  q["inside_rate"] = inside_frames ? inside_sum / inside_frames : 0.0;
+
+  q["transfer_inside_rate"] = inside_frames ? inside_sum / inside_frames : 0.0;
   q["intrinsic_best_rejected_as_mirrored"] = symmetric_flips;
   if (!fit_history.empty()) {
     q["skinning_fit_rmse_before_refinement"] = fit_history.front();
@@ -87,21 +89,63 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
   std::atomic<int> done{0};
   const int total = static_cast<int>(input.frames.size());
   if (progress) progress({"frames", 0, total});
-  parallel_for(total, options.threads, [&](int i) {
-    cancel.throw_if_cancelled();
-    const std::string file = input.frames[i].string();
+  auto load_frame = [&](int i) -> std::shared_ptr<FrameResult> {
+    auto frame = std::make_shared<FrameResult>();
+    frame->index = i;
+    frame->file = input.frames[i].string();
     try {
-      LoadedMesh loaded = load_mesh(input.frames[i], options.load);
-      frames[i] = process_frame(*source, i, file, std::move(loaded.mesh), options, cancel);
+      frame->mesh = load_mesh(input.frames[i], options.load).mesh;
     } catch (const InputError& e) {
-      auto failed = std::make_shared<FrameResult>();
-      failed->index = i;
-      failed->file = file;
-      failed->error = e.what();
-      frames[i] = failed;
+      frame->error = e.what();
     }
-    if (progress) progress({"frames", ++done, total});
-  });
+    return frame;
+  };
+  if (!options.tracking || total < 4) {
+    // Every frame on its own, in parallel.
+    parallel_for(total, options.threads, [&](int i) {
+      cancel.throw_if_cancelled();
+      auto loaded = load_frame(i);
+      frames[i] = loaded->ok() ? process_frame(*source, i, loaded->file, std::move(loaded->mesh), options, cancel)
+                               : std::shared_ptr<const FrameResult>(loaded);
+      if (progress) progress({"frames", ++done, total});
+    });
+  } else {
+    // Tracking: contiguous chunks, one per worker. A chunk's first frame is found on its
+    // own; each next frame starts from where the source sat on the previous one (cheap:
+    // no base points), and is found on its own again when tracking aligns poorly, and
+    // every `recheck_every` frames to keep drift in check (the better alignment wins).
+    const int chunks = std::max(1, std::min(resolve_thread_count(options.threads), total / 2));
+    parallel_for(chunks, chunks, [&](int c) {
+      const int begin = c * total / chunks, end = (c + 1) * total / chunks;
+      std::shared_ptr<const FrameResult> previous;
+      int since_check = 0;
+      for (int i = begin; i < end; ++i) {
+        cancel.throw_if_cancelled();
+        auto loaded = load_frame(i);
+        std::shared_ptr<const FrameResult> result;
+        if (!loaded->ok()) {
+          result = loaded;
+        } else {
+          if (previous && previous->ok() && since_check < options.tracking_recheck_every) {
+            auto tracked = track_frame(*source, *previous, *loaded, options, cancel);
+            const double cost = tracked->ok() ? tracked->quality.at("alignment_cost") : 1e9;
+            const double reference = previous->quality.at("alignment_cost");
+            if (tracked->ok() && cost <= options.tracking_cost_ratio * reference + options.tracking_cost_margin) {
+              result = tracked;
+              ++since_check;
+            }
+          }
+          if (!result) {
+            result = process_frame(*source, i, loaded->file, loaded->mesh, options, cancel);
+            since_check = 0;
+          }
+        }
+        frames[i] = result;
+        if (result->ok()) previous = result;
+        if (progress) progress({"frames", ++done, total});
+      }
+    });
+  }
   cancel.throw_if_cancelled();
   if (progress) progress({"temporal consistency", 0, 1});
   summary.temporally_repaired = repair_temporal_consistency(*source, frames, options, cancel);
@@ -118,8 +162,44 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
   const Rig rig = assemble_rig(*source, frames, options, &cancel, &fit_history);
   if (progress) progress({"rig", 1, 1});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const auto skeletons = skeletons_json(*source, frames);
+  std::vector<Vertices> rig_joints(frames.size());
+  if (options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig) {
+    size_t r = 0;
+    for (size_t k = 0; k < frames.size() && r < rig.frames.size(); ++k) {
+      if (!frames[k]->ok() || frames[k]->global.empty()) continue;
+      Vertices P(rig.skeleton.size(), 3);
+      for (int j = 0; j < rig.skeleton.size(); ++j) P.row(j) = rig.frames[r].global[j].translation.transpose();
+      rig_joints[k] = std::move(P);
+      ++r;
+    }
+  }
+  const auto skeletons = skeletons_json(*source, frames, &rig_joints);
   auto report = report_json(*source, frames, options, wall, fit_history);
+  {
+    // Figures of the skeletons as written: bone-length variation and inside rate.
+    std::vector<Vertices> written;
+    std::vector<int> written_frame;
+    for (size_t k = 0; k < frames.size(); ++k) {
+      if (!frames[k]->ok()) continue;
+      written.push_back(rig_joints[k].rows() ? rig_joints[k] : frames[k]->joints);
+      written_frame.push_back(static_cast<int>(k));
+    }
+    const auto cv = bone_length_variation(source->skeleton.parents(), written);
+    std::vector<double> inside(written.size(), 0.0);
+    parallel_for(static_cast<int>(written.size()), options.threads, [&](int w) {
+      const auto& mesh = frames[written_frame[w]]->mesh;
+      if (mesh.num_faces() == 0) return;
+      const Eigen::VectorXd wn = winding_numbers(mesh.V, mesh.F, written[w], 1);
+      for (Eigen::Index j = 0; j < wn.size(); ++j) inside[w] += is_inside(wn[j]) / static_cast<double>(wn.size());
+    });
+    double inside_rate = 0;
+    for (double v : inside) inside_rate += v / std::max<size_t>(1, inside.size());
+    report["quality"]["joints_written"] =
+        options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig ? "rig (articulated)" : "transfer";
+    report["quality"]["bone_length_cv_mean"] = cv.mean_cv;
+    report["quality"]["bone_length_cv_max"] = cv.max_cv;
+    report["quality"]["inside_rate"] = inside_rate;
+  }
   for (int f : summary.temporally_repaired) report["temporally_repaired"].push_back(frames[f]->file);
   cancel.throw_if_cancelled();
   const auto skeletons_path = input.out_dir / "skeletons.json";

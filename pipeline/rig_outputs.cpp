@@ -15,18 +15,20 @@ nlohmann::json rows_json(const Vertices& P) {
 
 }  // namespace
 
-nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames) {
+nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
+                              const std::vector<Vertices>* positions) {
   nlohmann::ordered_json j;
   auto& joints = j["joints"] = nlohmann::ordered_json::array();
   for (const auto& joint : source.skeleton.joints) joints.push_back({{"name", joint.name}, {"parent", joint.parent}});
   j["source"] = rows_json(source.skeleton.positions());
   j["source_file"] = source.file;
   auto& list = j["frames"] = nlohmann::ordered_json::array();
-  for (const auto& f : frames) {
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const auto& f = frames[k];
     if (!f || !f->ok()) continue;
     nlohmann::ordered_json e;
     e["file"] = f->file;
-    e["positions"] = rows_json(f->joints);
+    e["positions"] = rows_json(positions && (*positions)[k].rows() ? (*positions)[k] : f->joints);
     list.push_back(e);
   }
   return nlohmann::json(j);

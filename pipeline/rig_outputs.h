@@ -14,7 +14,10 @@ namespace bsc {
 // {"joints": [{"name", "parent"}], "source": [[x,y,z], ...], "source_file": path,
 //  "frames": [{"file": path, "positions": [[x,y,z], ...]}, ...]} in input order, one entry
 // per frame that was processed.
-nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames);
+// `positions` (optional, one entry per frame, empty for skipped ones) replaces each
+// frame's transferred joints, e.g. with the rig's articulated joints.
+nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
+                              const std::vector<Vertices>* positions = nullptr);
 
 struct SkeletonSequence {
   std::vector<std::string> names;

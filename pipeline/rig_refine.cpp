@@ -3,7 +3,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "kdtree.h"
 #include "procrustes.h"
 
 namespace bsc {
@@ -93,11 +95,53 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   history.push_back(rmse(skinned, frames));
   const SkinWeights initial = weights;
   const auto order = skeleton.topological_order();
+  const auto children = skeleton.children();
+  // Surfaces: closest-point search structures, and the targets the fit uses (the map's
+  // targets blended with closest surface points, recomputed every iteration).
+  const double diagonal = bounding_box(V).diagonal();
+  std::vector<std::unique_ptr<KdTree>> trees(T);
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> surface_normals(T);
+  parallel_for(T, options.threads, [&](int t) {
+    if (!frames[t].surface) return;
+    trees[t] = std::make_unique<KdTree>(frames[t].surface->V);
+    surface_normals[t] = vertex_normals(frames[t].surface->V, frames[t].surface->F);
+  });
+  std::vector<Vertices> fit_targets(T);
+  auto update_targets = [&](int t) {
+    fit_targets[t] = frames[t].targets;
+    if (!frames[t].surface) return;
+    const Vertices x = skinned[t];
+    const auto& S = *frames[t].surface;
+    std::vector<int> idx;
+    std::vector<double> d2;
+    const double max_d = options.surface_max_distance * diagonal;
+    // The skinned normal of a vertex: the target normal it should agree with is the
+    // map target's surface normal direction, approximated by the nearest one's.
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      const Eigen::Vector3d xi = x.row(i).transpose();
+      trees[t]->nearest(xi.data(), 4, idx, d2);
+      const Eigen::Vector3d prior = frames[t].targets.row(i).transpose();
+      // Reference normal: the surface normal at the map target (nearest surface vertex to it).
+      const int ref = trees[t]->nearest(prior.data());
+      const Eigen::Vector3d nref = surface_normals[t].row(ref).transpose();
+      for (size_t c = 0; c < idx.size(); ++c) {
+        if (std::sqrt(d2[c]) > max_d) break;
+        const Eigen::Vector3d nj = surface_normals[t].row(idx[c]).transpose();
+        if (nj.dot(nref) < options.surface_min_normal_dot) continue;
+        const Eigen::Vector3d yj = S.V.row(idx[c]).transpose();
+        const Eigen::Vector3d on_plane = xi - nj * nj.dot(xi - yj);
+        fit_targets[t].row(i) = (options.surface_weight * on_plane + (1 - options.surface_weight) * prior).transpose();
+        break;
+      }
+    }
+  };
 
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     if (cancel) cancel->throw_if_cancelled();
     // Transforms: bone by bone, fit to what the other bones leave unexplained (SSDR).
     parallel_for(T, options.threads, [&](int t) {
+      update_targets(t);
+      const Vertices& targets = fit_targets[t];
       auto& g = frames[t].global;
       Vertices current = skin(V, skeleton, weights, g);
       for (int j : order) {
@@ -120,25 +164,47 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
             const Eigen::Vector3d own = w * (Rj * a + g[j].translation);
             // Target for w * G_j(a): the frame target minus the other bones' share.
             const Eigen::Vector3d rest = current.row(i).transpose() - own;
-            const Eigen::Vector3d b = (frames[t].targets.row(i).transpose() - rest) / w;
+            const Eigen::Vector3d b = (targets.row(i).transpose() - rest) / w;
             terms.push_back({i, w * w, a, b});
             ca += w * w * a;
             cb += w * w * b;
             total += w * w;
           }
         }
-        if (terms.size() < 3 || total <= 0) continue;
-        // The joint's own position as one more weighted correspondence.
-        const double pivot = options.joint_pivot_weight * total;
-        const Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = frames[t].joints.row(j).transpose();
-        ca = (ca + pivot * pa) / (total + pivot);
-        cb = (cb + pivot * pb) / (total + pivot);
-        for (const auto& term : terms) H += term.w * (term.a - ca) * (term.b - cb).transpose();
-        H += pivot * (pa - ca) * (pb - cb).transpose();
-        const Eigen::Matrix3d R = rotation_from_covariance(H);
-        RigidTransform updated;
-        updated.rotation = Eigen::Quaterniond(R).normalized();
-        updated.translation = cb - R * ca;
+        const int parent = skeleton.joints[j].parent;
+        RigidTransform updated = g[j];
+        if (options.rigid_bones && parent >= 0) {
+          // The joint stays where its parent's bone carries it (bone lengths constant);
+          // only the rotation about it is fitted.
+          const Eigen::Vector3d q = g[parent].rotation * (skeleton.joints[j].position - skeleton.joints[parent].position) +
+                                    g[parent].translation;
+          // The bone should also point at its children's transferred positions: they keep
+          // the articulated joints following the (well-centred) transfer.
+          const double pivot = options.joint_pivot_weight * std::max(total, 1.0);
+          for (int c : children[j])
+            H += pivot * (skeleton.joints[c].position - skeleton.joints[j].position) *
+                 (frames[t].joints.row(c).transpose() - q).transpose();
+          if ((terms.size() >= 3 && total > 0) || !children[j].empty()) {
+            for (const auto& term : terms) H += term.w * term.a * (term.b - q).transpose();
+            updated.rotation = Eigen::Quaterniond(rotation_from_covariance(H)).normalized();
+          } else {
+            updated.rotation = g[parent].rotation;
+          }
+          updated.translation = q;
+        } else {
+          if (terms.size() < 3 || total <= 0) continue;
+          // The joint's own position as one more weighted correspondence.
+          const double pivot = options.joint_pivot_weight * total;
+          const Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = frames[t].joints.row(j).transpose();
+          ca = (ca + pivot * pa) / (total + pivot);
+          cb = (cb + pivot * pb) / (total + pivot);
+          for (const auto& term : terms) H += term.w * (term.a - ca) * (term.b - cb).transpose();
+          H += pivot * (pa - ca) * (pb - cb).transpose();
+          const Eigen::Matrix3d R = rotation_from_covariance(H);
+          updated.rotation = Eigen::Quaterniond(R).normalized();
+          updated.translation = cb - R * ca;
+        }
+        const Eigen::Matrix3d R = updated.rotation.toRotationMatrix();
         // Keep `current` in step with the new transform of j.
         for (const auto& term : terms) {
           const double w = std::sqrt(term.w);
@@ -155,7 +221,6 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
       std::vector<std::vector<Eigen::Matrix3d>> R(T, std::vector<Eigen::Matrix3d>(J));
       for (int t = 0; t < T; ++t)
         for (int j = 0; j < J; ++j) R[t][j] = frames[t].global[j].rotation.toRotationMatrix();
-      const auto children = skeleton.children();
       parallel_for(n, options.threads, [&](int i) {
         std::vector<int> cand;
         for (int k = 0; k < kMaxInfluences; ++k)
@@ -179,7 +244,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
             A.block<3, 1>(3 * t, m) = R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
                                       frames[t].global[j].translation;
           }
-        for (int t = 0; t < T; ++t) b.segment<3>(3 * t) = frames[t].targets.row(i).transpose();
+        for (int t = 0; t < T; ++t) b.segment<3>(3 * t) = fit_targets[t].row(i).transpose();
         // Prior rows: scale so that `prior` is relative to one frame's typical magnitude.
         const double scale = prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
         A.block(3 * T, 0, c, c) = scale * Eigen::MatrixXd::Identity(c, c);

@@ -14,28 +14,43 @@
 namespace bsc {
 
 struct RigRefineOptions {
-  int iterations = 3;
+  int iterations = 5;
   // Bones a vertex may draw weight from: its current influences plus the bones of the
   // regions around it, up to this many; at most kMaxInfluences survive.
-  int candidates = 6;
+  int candidates = 8;
   // Weight of "joint j lands on its transferred position" in bone j's fit, as a fraction
   // of the bone's total vertex weight.
   double joint_pivot_weight = 0.25;
   // Pull of each vertex's weights towards the initial (diffusion) weights, relative to
   // the data term of one frame: keeps weights smooth where the data is noisy.
-  double weight_prior = 0.5;
+  double weight_prior = 0.05;
   bool refine_weights = true;
+  // Articulated skeleton: every joint but the root stays where its parent's transform
+  // carries its bind position, so bones keep their length in every frame (a skeleton an
+  // animator can use); only rotations are fitted for them. Off: every joint is a free
+  // rigid transform tied to its transferred position by the pivot term.
+  bool rigid_bones = true;
+  // With surfaces: the share of each target taken from the closest surface point (the
+  // rest stays with the map's target), and the largest accepted distance (x bbox diagonal).
+  double surface_weight = 0.7;
+  double surface_max_distance = 0.04;
+  double surface_min_normal_dot = 0.5;
   int threads = 0;
 };
 
 struct RigFitFrame {
   Vertices targets;  // n x 3: where each source vertex should go (mapped target positions)
+  // The frame's surface (optional): the fit then also pulls each skinned vertex onto its
+  // closest compatible surface point (skeleton-driven ICP), so errors of the map that
+  // the rig cannot explain (a limb's twist, sliding) are corrected by the shape itself.
+  const Mesh* surface = nullptr;
   Vertices joints;   // J x 3: transferred joint positions
   std::vector<RigidTransform> global;  // in: initial transforms; out: refined
 };
 
 // Refines `frames[t].global` and `weights` in place. Returns the RMSE of the skinned
-// source against the targets after each iteration (first entry: before refinement).
+// source against the given (map) targets after each iteration (first entry: before
+// refinement). With surfaces, `targets` are left as given.
 std::vector<double> refine_rig(const Vertices& bind_V, const Skeleton& skeleton, SkinWeights& weights,
                                std::vector<RigFitFrame>& frames, const RigRefineOptions& options = {},
                                const CancelToken* cancel = nullptr);

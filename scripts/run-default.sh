@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # One command from a fresh clone: install the build packages, build, and run the main
-# job on the bundled default sequence (assets/cesiumman). Results go to out/cesiumman.
+# job on the bundled default sequence (assets/cesiumman): the skeleton of frame 0, the
+# correspondence to every frame, consistent skeletons, a rig and its glTF, written to
+# out/cesiumman (skeletons.json, report.json, rig.glb).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh --build-only
 ./scripts/build.sh release
 bsc=build/release/pipeline/cli/bsc
 frames=assets/cesiumman/frames
-"$bsc" info "$frames"/frame_000.obj
-echo "default sequence: $(ls "$frames"/*.obj | wc -l) frames in $frames"
+"$bsc" rig --source "$frames"/frame_000.obj --frames "$frames" --out out/cesiumman
