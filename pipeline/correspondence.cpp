@@ -276,6 +276,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     std::vector<double> cost(shortlist.size());
     RegistrationOptions quick = options.registration;
     quick.iterations = options.hypothesis_iterations;
+    quick.stride = options.hypothesis_stride;
     for (size_t k = 0; k < shortlist.size(); ++k) {
       const Candidate& h = candidates[shortlist[k]];
       const Eigen::MatrixXd Es = concat(columns(source.base_distances, h.s_cols),

@@ -39,6 +39,7 @@ struct CorrespondenceOptions {
   double shortlist_residual_ratio = 3.0;
   int shortlist = 4;
   int hypothesis_iterations = 15;
+  int hypothesis_stride = 4;       // every 4th vertex takes part in the hypothesis registrations
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
   double symmetry_max_distortion = 0.05;

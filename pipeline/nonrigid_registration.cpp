@@ -58,26 +58,26 @@ DeformationGraph deformation_graph(const Mesh& mesh, const FastMarching& geodesi
 
 namespace {
 
-// Weighted point pairs of one node, fitted by Procrustes in the node's frame.
+// Weighted point pairs of one node, fitted by Procrustes in the node's frame. Only the
+// sums are kept: sum w a b^T - sw ca cb^T is the centred cross-covariance.
 struct NodeFit {
   Eigen::Vector3d sa = Eigen::Vector3d::Zero(), sb = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sab = Eigen::Matrix3d::Zero();
   double sw = 0;
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
-  std::vector<double> weights;
+  int count = 0;
   void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w) {
     if (!(w > 0)) return;
     sa += w * a;
     sb += w * b;
+    sab += w * a * b.transpose();
     sw += w;
-    pairs.emplace_back(a, b);
-    weights.push_back(w);
+    ++count;
   }
   // x -> R (x - g) + g + t as R and t; false when there is nothing to fit.
   bool solve(Eigen::Matrix3d& R, Eigen::Vector3d& t) const {
-    if (pairs.size() < 3 || sw <= 0) return false;
+    if (count < 3 || sw <= 0) return false;
     const Eigen::Vector3d ca = sa / sw, cb = sb / sw;
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    for (size_t p = 0; p < pairs.size(); ++p) H += weights[p] * (pairs[p].first - ca) * (pairs[p].second - cb).transpose();
+    const Eigen::Matrix3d H = sab - sw * ca * cb.transpose();
     R = rotation_from_covariance(H);
     t = cb - R * ca;  // in the node frame: a -> R a + t
     return true;
@@ -104,11 +104,15 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   std::vector<Eigen::Vector3d> g(N);
   for (int k = 0; k < N; ++k) g[k] = source.V.row(graph.nodes[k]).transpose();
 
+  // Vertices that take part in the pairs and fits (every stride-th); all are deformed at the end.
+  std::vector<int> active;
+  for (int i = 0; i < n; i += std::max(1, options.stride)) active.push_back(i);
+
   RegistrationResult result;
   Vertices x(n, 3);
   Eigen::Matrix<double, Eigen::Dynamic, 3> normals(n, 3);
-  auto deform = [&] {
-    for (int i = 0; i < n; ++i) {
+  auto deform_vertex = [&](int i) {
+    {
       Eigen::Vector3d p = Eigen::Vector3d::Zero(), nrm = Eigen::Vector3d::Zero();
       const Eigen::Vector3d v = source.V.row(i).transpose();
       for (int s = 0; s < 4; ++s) {
@@ -123,10 +127,17 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
       normals.row(i) = len > 0 ? Eigen::RowVector3d(nrm.transpose() / len) : source_normals.row(i);
     }
   };
+  auto deform = [&](bool all) {
+    if (all) {
+      for (int i = 0; i < n; ++i) deform_vertex(i);
+    } else {
+      for (int i : active) deform_vertex(i);
+    }
+  };
   // One fit of every node to weighted targets per vertex, tied to its neighbours.
   auto fit = [&](const std::vector<std::pair<const Vertices*, const Eigen::VectorXd*>>& sets) {
     std::vector<NodeFit> fits(N);
-    for (int i = 0; i < n; ++i) {
+    for (int i : active) {
       const Eigen::Vector3d v = source.V.row(i).transpose();
       for (int s = 0; s < 4; ++s) {
         const int k = graph.vertex_nodes(i, s);
@@ -162,10 +173,10 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   std::vector<double> d2;
   for (int it = 0; it < options.iterations; ++it) {
     if (cancel) cancel->throw_if_cancelled();
-    deform();
+    deform(false);
     double residual = 0;
     int paired = 0;
-    for (int i = 0; i < n; ++i) {
+    for (int i : active) {
       const Eigen::Vector3d xi = x.row(i).transpose();
       target_tree.nearest(xi.data(), 4, idx, d2);
       closest_weight[i] = 0;
@@ -186,12 +197,12 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
       }
     }
     result.residual.push_back(paired ? residual / paired / sqrt_area : 0.0);
-    result.paired.push_back(static_cast<double>(paired) / std::max(1, n));
+    result.paired.push_back(static_cast<double>(paired) / std::max<size_t>(1, active.size()));
     const double pw = options.prior_weight * std::pow(0.5, it / std::max(options.prior_half_life, 1e-9));
     prior_weight = pw * prior_trust;
     fit({{&closest, &closest_weight}, {&prior, &prior_weight}});
   }
-  deform();
+  deform(true);
   result.deformed = x;
   return result;
 }

@@ -32,6 +32,9 @@ struct RegistrationOptions {
   // Weight of each neighbouring node's motion in a node's fit, relative to the node's
   // total vertex weight.
   double smoothness = 0.3;
+  // Only every stride-th vertex takes part in the pairs and fits (all are moved at the
+  // end): a coarse, cheap registration for testing hypotheses.
+  int stride = 1;
 };
 
 struct DeformationGraph {

@@ -29,7 +29,10 @@ TEST(JobSkeleton, PrepareSourceExtractsTheSkeletonAndItsGroups) {
   EXPECT_TRUE(source->timings_ms.count("skeleton: surgery"));
   EXPECT_TRUE(stages.count("skeleton: contraction"));
   EXPECT_TRUE(source->fields.count("joint"));
-  EXPECT_TRUE(source->weights.joints.rows() == 0);  // another stage
+  // The skinning weights come with the skeleton: one row per vertex, rows summing to one.
+  ASSERT_EQ(source->weights.num_vertices(), source->mesh.num_vertices());
+  for (int v = 0; v < source->weights.num_vertices(); ++v)
+    ASSERT_NEAR(source->weights.weights.row(v).sum(), 1.0, 1e-6) << v;
   bool noted = false;
   for (const auto& n : source->notes) noted |= n.find("person") != std::string::npos;
   EXPECT_TRUE(noted);  // a star is no person, and the notes say so
