@@ -16,6 +16,7 @@
 
 #include "atomic_file.h"
 #include "errors.h"
+#include "mesh_headers.h"
 
 namespace bsc {
 namespace {
@@ -28,12 +29,21 @@ namespace OMIO = OpenMesh::IO;
 // are exactly what validation must see.
 class RawImporter final : public OMIO::BaseImporter {
  public:
-  explicit RawImporter(RawMesh& raw) : raw_(raw) {}
+  RawImporter(RawMesh& raw, long long max_vertices)
+      : raw_(raw), max_vertices_(max_vertices), max_triangles_(kFacesPerVertexLimit * max_vertices) {}
+
+  // Set when the file holds more vertices or faces than the limit: the rest of the file is
+  // then read without being stored (OpenMesh's readers cannot be stopped from outside).
+  bool over_limit() const { return over_limit_; }
 
   OM::VertexHandle add_vertex(const OM::Vec3f& p) override {
     return add_vertex(OM::Vec3d(p[0], p[1], p[2]));
   }
   OM::VertexHandle add_vertex(const OM::Vec3d& p) override {
+    if (static_cast<long long>(raw_.points.size()) >= max_vertices_) {
+      over_limit_ = true;
+      return OM::VertexHandle();
+    }
     raw_.points.emplace_back(p[0], p[1], p[2]);
     return OM::VertexHandle(static_cast<int>(raw_.points.size()) - 1);
   }
@@ -42,6 +52,10 @@ class RawImporter final : public OMIO::BaseImporter {
   OM::FaceHandle add_face(const VHandles& corners) override {
     if (corners.size() < 3) {
       ++raw_.short_faces;
+      return OM::FaceHandle();
+    }
+    if (over_limit_ || static_cast<long long>(raw_.triangles.size() + corners.size()) > max_triangles_) {
+      over_limit_ = true;
       return OM::FaceHandle();
     }
     if (corners.size() > 3) ++raw_.polygons_triangulated;
@@ -95,6 +109,9 @@ class RawImporter final : public OMIO::BaseImporter {
 
  private:
   RawMesh& raw_;
+  long long max_vertices_;
+  long long max_triangles_;
+  bool over_limit_ = false;
 };
 
 // OpenMesh's reader objects keep per-file state in members, so one instance must not
@@ -152,8 +169,21 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
+// A token of the file for a message: printable and short (junk files hold any bytes).
+std::string printable_token(const std::string& token) {
+  std::string out = "'";
+  for (char c : token.substr(0, 24)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  return out + (token.size() > 24 ? "...'" : "'");
+}
+
+std::string over_limit_message(long long max_vertices) {
+  return "holds more than " + std::to_string(max_vertices) + " vertices or " +
+         std::to_string(kFacesPerVertexLimit * max_vertices) +
+         " faces, the limit (see --max-vertices)";
+}
+
 // One point per line: "x y z" (further columns, e.g. normals, ignored); '#' comments.
-RawMesh read_xyz(const std::filesystem::path& path) {
+RawMesh read_xyz(const std::filesystem::path& path, long long max_vertices) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "cannot open the file for reading");
   RawMesh raw;
@@ -175,9 +205,11 @@ RawMesh read_xyz(const std::filesystem::path& path) {
       value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0') {
         throw InputError(path.string(), "line " + std::to_string(line_number) +
-                                            ": '" + token + "' is not a number");
+                                            ": " + printable_token(token) + " is not a number");
       }
     }
+    if (static_cast<long long>(raw.points.size()) >= max_vertices)
+      throw InputError(path.string(), over_limit_message(max_vertices));
     raw.points.emplace_back(xyz[0], xyz[1], xyz[2]);
   }
   return raw;
@@ -200,9 +232,9 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
       char* end = nullptr;
       const double value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0')
-        return "line " + std::to_string(line_number) + ": '" + token + "' is not a number";
+        return "line " + std::to_string(line_number) + ": " + printable_token(token) + " is not a number";
       if (!std::isfinite(value))
-        return "line " + std::to_string(line_number) + ": non-finite coordinate '" + token + "' (NaN or Inf)";
+        return "line " + std::to_string(line_number) + ": non-finite coordinate " + printable_token(token) + " (NaN or Inf)";
     }
     return {};
   };
@@ -211,8 +243,8 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
     std::istringstream fields(line);
     std::string head;
     if (!(fields >> head) || head[0] == '#') continue;
-    if (ext == "obj") {
-      if (head != "v") continue;
+    if (ext == "obj" || ext == "stl") {
+      if (head != (ext == "obj" ? "v" : "vertex")) continue;
       if (auto problem = check_numbers(fields); !problem.empty()) return problem;
     } else if (ext == "off") {
       if (!off_header_done) {
@@ -244,7 +276,8 @@ bool is_supported_mesh_extension(const std::string& extension) {
   return std::find(all.begin(), all.end(), extension) != all.end();
 }
 
-RawMesh read_raw_mesh(const std::filesystem::path& path) {
+RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices) {
+  max_vertices = std::clamp<long long>(max_vertices, 1, kMaxFileVertices);
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status))
@@ -253,22 +286,29 @@ RawMesh read_raw_mesh(const std::filesystem::path& path) {
     throw InputError(path.string(), "is a directory, not a mesh file");
   if (!std::filesystem::is_regular_file(status))
     throw InputError(path.string(), "is not a regular file");
+  const std::string ext = lower_extension(path);
+  std::string first_line;
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path.string(), "cannot open the file for reading");
-    if (probe.peek() == std::ifstream::traits_type::eof())
+    std::string head(kMeshHeaderBytes, '\0');
+    probe.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(probe.gcount()));
+    if (head.empty()) {
+      if (probe.bad()) throw InputError(path.string(), "cannot read the file");
       throw InputError(path.string(), "the file is empty");
+    }
+    if (!is_supported_mesh_extension(ext)) {
+      throw InputError(path.string(), "unknown mesh format '." + ext +
+                                          "' (supported: .obj .off .ply .stl .xyz)");
+    }
+    check_mesh_header(path.string(), ext, head, std::filesystem::file_size(path, ec), max_vertices);
+    first_line = head.substr(0, head.find('\n'));
   }
-
-  const std::string ext = lower_extension(path);
-  if (ext == "xyz") return read_xyz(path);
-  if (!is_supported_mesh_extension(ext)) {
-    throw InputError(path.string(), "unknown mesh format '." + ext +
-                                        "' (supported: .obj .off .ply .stl .xyz)");
-  }
+  if (ext == "xyz") return read_xyz(path, max_vertices);
 
   RawMesh raw;
-  RawImporter importer(raw);
+  RawImporter importer(raw, max_vertices);
   OMIO::Options options;
   ReaderSet* readers = reader_pool().acquire();
   bool ok = false;
@@ -279,10 +319,16 @@ RawMesh read_raw_mesh(const std::filesystem::path& path) {
     throw InputError(path.string(), std::string("cannot parse the file: ") + e.what());
   }
   reader_pool().release(readers);
+  if (importer.over_limit()) throw InputError(path.string(), over_limit_message(max_vertices));
   const bool bad_index = std::any_of(raw.triangles.begin(), raw.triangles.end(), [&](const auto& t) {
     return std::any_of(t.begin(), t.end(), [&](int v) { return v < 0 || v >= static_cast<int>(raw.points.size()); });
   });
-  if ((!ok || raw.points.empty() || bad_index) && (ext == "obj" || ext == "off")) {
+  // OpenMesh's ASCII OFF reader does not stop at a token it cannot parse: every value after
+  // it is left uninitialised, so its result cannot be trusted and the vertex records are
+  // always checked (a linear scan). The other readers drop only the bad line.
+  const bool ascii_off = ext == "off" && first_line.find("BINARY") == std::string::npos;
+  if ((!ok || raw.points.empty() || raw.triangles.empty() || bad_index || ascii_off) &&
+      (ext == "obj" || ext == "off" || ext == "stl")) {
     if (auto problem = diagnose_vertex_records(path, ext); !problem.empty())
       throw InputError(path.string(), problem);
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mesh.h"
+#include "mesh_headers.h"
 
 namespace bsc {
 
@@ -23,9 +24,12 @@ bool is_supported_mesh_extension(const std::string& extension);
 const std::vector<std::string>& supported_mesh_extensions();
 
 // Reads a file. Throws InputError naming the file when it is missing, not a regular file,
-// unreadable, of an unknown format or cannot be parsed. Safe to call from several
-// threads at once (each thread parses with its own reader instances).
-RawMesh read_raw_mesh(const std::filesystem::path& path);
+// unreadable, of an unknown format, has a header inconsistent with its size (checked
+// before parsing: mesh_headers.h), cannot be parsed, or holds more than `max_vertices`
+// vertices (clamped to kMaxFileVertices) or kFacesPerVertexLimit times as many faces;
+// nothing beyond the limit is allocated. Safe to call from several threads at once (each
+// thread parses with its own reader instances).
+RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices = kMaxFileVertices);
 
 // Writes a triangle mesh (or a point set) as OBJ, to a temporary file renamed into place.
 void write_obj(const std::filesystem::path& path, const Mesh& mesh);

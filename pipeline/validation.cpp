@@ -342,7 +342,7 @@ LoadedMesh clean_mesh(const RawMesh& raw, const std::string& file, const LoadOpt
 }
 
 LoadedMesh load_mesh(const std::filesystem::path& path, const LoadOptions& options) {
-  return clean_mesh(read_raw_mesh(path), path.string(), options);
+  return clean_mesh(read_raw_mesh(path, options.max_vertices), path.string(), options);
 }
 
 }  // namespace bsc

@@ -49,6 +49,8 @@ struct LoadOptions {
   bool allow_point_set = false;
   // Keep only the largest connected component (always reported).
   bool keep_largest_component = true;
+  // Refuse files with more vertices than this (read_raw_mesh; at most kMaxFileVertices).
+  long long max_vertices = kMaxFileVertices;
 };
 
 struct LoadedMesh {

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "errors.h"
+#include "mesh_headers.h"
 #include "mesh_io.h"
 #include "test_support.h"
 #include "validation.h"
@@ -190,9 +191,16 @@ TEST_P(BadCorpus, IsRefusedWithItsProblemNamed) {
 
 INSTANTIATE_TEST_SUITE_P(
     Files, BadCorpus,
-    ::testing::Values(BadFile{"empty.obj", "empty"}, BadFile{"truncated.ply", "cannot parse"},
-                      BadFile{"text_garbage.obj", "no vertices"}, BadFile{"binary_junk.off", "no vertices"},
-                      BadFile{"binary_junk.stl", "no vertices"}, BadFile{"truncated_binary.stl", "no vertices"},
+    ::testing::Values(BadFile{"empty.obj", "empty"}, BadFile{"truncated.ply", "truncated"},
+                      BadFile{"text_garbage.obj", "no vertices"}, BadFile{"binary_junk.off", "does not start with OFF"},
+                      BadFile{"binary_junk.stl", "not a valid .stl"}, BadFile{"truncated_binary.stl", "truncated"},
+                      BadFile{"binary_junk.obj", "no vertices"}, BadFile{"binary_junk.ply", "'ply'"},
+                      BadFile{"binary_junk.xyz", "not a number"}, BadFile{"huge_count.ply", "2000000000"},
+                      BadFile{"huge_count.off", "2000000000"}, BadFile{"truncated.off", "truncated"},
+                      BadFile{"truncated_binary.off", "truncated"}, BadFile{"truncated_ascii.ply", "truncated"},
+                      BadFile{"truncated_header.ply", "end_header"}, BadFile{"no_magic.off", "OFF"},
+                      BadFile{"truncated.obj", "three coordinates"}, BadFile{"nan.ply", "non_finite_coordinates"},
+                      BadFile{"inf.stl", "non-finite"}, BadFile{"index_out_of_range.ply", "index_out_of_range"},
                       BadFile{"nan.obj", "non-finite"}, BadFile{"inf.off", "non-finite"},
                       BadFile{"index_out_of_range.obj", "index_out_of_range"},
                       BadFile{"negative_index.off", "index_out_of_range"},
@@ -204,6 +212,64 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"inconsistent_orientation.obj", "inconsistent_orientation"},
                       BadFile{"a_directory.obj", "is a directory"}, BadFile{"unknown_format.dat", "unknown mesh format"},
                       BadFile{"bad_number.xyz", "not a number"}, BadFile{"no_such_file.obj", "no such file"}));
+
+// The hard limit and a caller's limit: refused with the limit named, before the vertices
+// past it are stored.
+TEST(Limits, FilesAboveTheVertexLimitAreRefused) {
+  test::TempDir dir;
+  const Mesh sphere = test::icosphere(3);  // 642 vertices
+  write_obj(dir / "s.obj", sphere);
+  write_off(dir / "s.off", sphere);
+  write_ply_binary(dir / "s.ply", sphere);
+  for (const char* name : {"s.obj", "s.off", "s.ply"}) {
+    EXPECT_NO_THROW(read_raw_mesh(dir / name, 642)) << name;
+    try {
+      read_raw_mesh(dir / name, 641);
+      ADD_FAILURE() << name << " was read past its limit";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("641"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+    LoadOptions options;
+    options.max_vertices = 100;
+    EXPECT_THROW(load_mesh(dir / name, options), InputError);
+  }
+}
+
+// The header checks on their own: consistent files pass, each kind of inconsistency is named.
+TEST(HeaderChecks, NameTheProblem) {
+  auto problem = [](const std::string& ext, const std::string& bytes, long long max = kMaxFileVertices) {
+    try {
+      check_mesh_header("f." + ext, ext, bytes, bytes.size(), max);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(problem("off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "");
+  EXPECT_EQ(problem("off", "# comment\nCOFF 3 1 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n"), "");
+  EXPECT_NE(problem("off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 2).find("limit of 2"), std::string::npos);
+  EXPECT_NE(problem("off", "OFF\n3 x 0\n").find("face count"), std::string::npos);
+  EXPECT_NE(problem("off", "OFF\n-3 1 0\n").find("vertex count"), std::string::npos);
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                          "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                          "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(problem("ply", ply), "");
+  EXPECT_NE(problem("ply", ply.substr(0, ply.size() - 20)).find("truncated"), std::string::npos);
+  EXPECT_NE(problem("ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty quux x\nend_header\n").find("quux"),
+            std::string::npos);
+  EXPECT_NE(problem("ply", "ply\nformat xml 1.0\nend_header\n").find("format"), std::string::npos);
+  std::string stl(84 + 50, '\0');
+  stl[80] = 1;
+  EXPECT_EQ(problem("stl", stl), "");
+  EXPECT_NE(problem("stl", stl + "x").find("truncated"), std::string::npos);
+  EXPECT_EQ(problem("stl", "  solid x\nendsolid x\n"), "");
+  EXPECT_NE(problem("stl", "hello").find("too short"), std::string::npos);
+  stl[80] = 0;
+  stl[82] = 1;  // 65536 triangles
+  EXPECT_NE(problem("stl", std::string(84 + 50 * 65536, '\0').replace(80, 4, stl.substr(80, 4)), 1000).find("limit"),
+            std::string::npos);
+}
 
 TEST(RealData, CraneFrameZero) {
   BSC_REQUIRE_SHARED(path, "vlasic-crane/mesh_0000.obj");

@@ -91,6 +91,7 @@ RunRequest resolve_run_request(const ViewerOptions& o, const std::string& execut
   if (source.empty()) source = request.frames.front();
   std::error_code ec;
   if (!fs::exists(source, ec)) throw InputError(source, "no such file");
+  if (fs::is_directory(source, ec)) throw InputError(source, "is a directory, not a mesh file");
   if (!fs::is_regular_file(source, ec)) throw InputError(source, "not a regular file");
   std::string extension = fs::path(source).extension().string();
   if (!extension.empty()) extension.erase(0, 1);

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "atomic_file.h"
+#include "commands.h"
 
 namespace bsc::cli {
 namespace {
@@ -34,6 +35,14 @@ void install_interrupt_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+}
+
+void add_max_vertices_option(CLI::App* command, long long& value) {
+  command
+      ->add_option("--max-vertices", value,
+                   "Refuse meshes with more vertices than this (memory bound; default " +
+                       std::to_string(kDefaultMaxVertices) + ", at most " + std::to_string(kMaxFileVertices) + ")")
+      ->check(CLI::Range(1LL, kMaxFileVertices));
 }
 
 ProgressLine::ProgressLine(bool enabled)

@@ -5,7 +5,12 @@
 #include <string>
 
 #include "job.h"
+#include "mesh_headers.h"
 #include "parallel.h"
+
+namespace CLI {
+class App;
+}
 
 namespace bsc::cli {
 
@@ -13,6 +18,14 @@ namespace bsc::cli {
 // check and no output is published); a second one removes temporary files and exits 130.
 CancelToken& interrupt_token();
 void install_interrupt_handlers();
+
+// The vertex limit of the heavy stages (skeleton, correspondence, rig): their memory grows
+// with the vertex count (about 2.5 kB per vertex at the peak), so larger meshes are refused
+// on load with a message instead of running the machine out of memory. `--max-vertices N`
+// raises it up to the loaders' hard limit (kMaxFileVertices).
+constexpr long long kDefaultMaxVertices = 500'000;
+// Adds --max-vertices to `command`, stored into `value` (which should start at the default).
+void add_max_vertices_option(CLI::App* command, long long& value);
 
 // One progress line on stderr: rewritten in place on a terminal, a line per ~10 % step
 // otherwise (so logs stay short). Thread-safe.

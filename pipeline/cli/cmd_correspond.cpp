@@ -36,15 +36,19 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
   struct Options {
     std::string source, target, out;
     bool json = false;
+    long long max_vertices = kDefaultMaxVertices;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("SOURCE", o->source, "Source mesh")->required();
   cmd->add_option("TARGET", o->target, "Target mesh")->required();
   cmd->add_option("--out", o->out, "Map file: line i holds the target vertex of source vertex i")->required();
   cmd->add_flag("--json", o->json, "Print per-stage timings, base points and the symmetry decision as JSON");
+  add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
-      const LoadedMesh s = load_mesh(o->source), t = load_mesh(o->target);
+      LoadOptions load;
+      load.max_vertices = o->max_vertices;
+      const LoadedMesh s = load_mesh(o->source, load), t = load_mesh(o->target, load);
       CorrespondenceOptions options;
       auto& cancel = interrupt_token();
       const ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);

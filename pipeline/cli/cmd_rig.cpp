@@ -21,6 +21,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
     int threads = 0;
     bool keep_order = false;
     bool quiet = false;
+    long long max_vertices = kDefaultMaxVertices;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")->required();
@@ -34,12 +35,14 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--threads", o->threads, "Worker threads (0: every core)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--keep-order", o->keep_order, "Keep --frames in the given order instead of natural order");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
+  add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
       JobOptions options;
       options.threads = o->threads;
       options.fps = o->fps;
       options.source_skeleton_file = o->source_skeleton;
+      options.load.max_vertices = o->max_vertices;
       RigJobInput input;
       input.source = o->source;
       input.frames = expand_sequence(o->frames, o->keep_order);

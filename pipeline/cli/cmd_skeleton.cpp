@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "atomic_file.h"
+#include "cli_support.h"
 #include "commands.h"
 #include "errors.h"
 #include "joint_skeleton.h"
@@ -33,6 +34,7 @@ struct Options {
   int threads = 1;
   bool json = false;
   bool generic = false;
+  long long max_vertices = kDefaultMaxVertices;
 };
 
 // Mesh-order arrays to the file's vertex order. Vertices the loader dropped (other
@@ -141,7 +143,7 @@ struct FrameRun {
 FrameRun run_one(const std::string& file, const Options& o, const Skeleton* given, const CancelToken& cancel) {
   FrameRun run;
   run.file = file;
-  run.raw = read_raw_mesh(file);
+  run.raw = read_raw_mesh(file, o.max_vertices);
   run.loaded = clean_mesh(run.raw, file, {});
   SourceSkeletonOptions so;
   so.threads = o.threads;
@@ -164,7 +166,7 @@ int run_single(const Options& o) {
   if (o.out.empty()) throw InputError("", "--out FILE is required");
   std::optional<Skeleton> given;
   if (!o.source_skeleton.empty()) given = read_skeleton(o.source_skeleton);
-  CancelToken cancel;
+  const CancelToken& cancel = interrupt_token();
   const FrameRun run = run_one(o.mesh, o, given ? &*given : nullptr, cancel);
   write_text_file_atomically(o.out, skeleton_file_json(run));
   if (!o.contracted.empty()) {
@@ -183,7 +185,7 @@ int run_each(const Options& o) {
   const bool single_file = std::filesystem::path(o.out).extension() == ".json";
   if (!single_file) ensure_output_directory(o.out);
   std::vector<FrameRun> runs(files.size());
-  CancelToken cancel;
+  const CancelToken& cancel = interrupt_token();
   Options per_frame = o;
   per_frame.threads = 1;
   parallel_for(static_cast<int>(files.size()), o.threads, [&](int i) {
@@ -325,6 +327,7 @@ void add_skeleton_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--json", opts->json, "Print the summary as JSON");
   cmd->add_flag("--generic", opts->generic,
                 "Do not recognise a person: joints at the curve skeleton's ends, branches and bends only");
+  add_max_vertices_option(cmd, opts->max_vertices);
   cmd->callback([&run, opts] {
     run = [opts] {
       if (!opts->each.empty() && !opts->mesh.empty())
