@@ -33,6 +33,11 @@ class Reader {
            std::to_string(components));
     if (a.sparse.isSparse)
       fail("sparse accessors are not supported (accessor " + std::to_string(index) + ")");
+    // Counts come from the file: bound them before allocating or multiplying (a view's bytes
+    // bound its elements; a view-less accessor is all zeros and may not be absurdly long).
+    constexpr size_t kMaxElements = size_t{1} << 26;
+    if (a.count > kMaxElements)
+      fail("accessor " + std::to_string(index) + " declares " + std::to_string(a.count) + " elements");
     std::vector<double> out(a.count * components, 0.0);
     if (a.bufferView < 0) return out;  // all zeros, as the specification says
     if (a.bufferView >= static_cast<int>(model_.bufferViews.size()))

@@ -17,6 +17,7 @@
 #include "atomic_file.h"
 #include "errors.h"
 #include "mesh_headers.h"
+#include "off_reader.h"
 
 namespace bsc {
 namespace {
@@ -215,16 +216,14 @@ RawMesh read_xyz(const std::filesystem::path& path, long long max_vertices) {
   return raw;
 }
 
-// OpenMesh's text readers skip a vertex whose coordinates do not parse ("nan", "1,5",
-// "inf"), which later shows up as a confusing bad index. When a read looks wrong, scan the
+// OpenMesh's OBJ and STL readers skip a vertex whose coordinates do not parse ("nan",
+// "1,5", "inf"), which later shows up as a confusing bad index or a missing face. When a read looks wrong, scan the
 // vertex records ourselves to name the line and the token. Returns an empty string when
 // every vertex record holds three finite numbers.
 std::string diagnose_vertex_records(const std::filesystem::path& path, const std::string& ext) {
   std::ifstream in(path);
   std::string line;
   int line_number = 0;
-  long off_vertices_left = -1;  // OFF: vertex lines still expected after the header
-  bool off_header_done = false;
   auto check_numbers = [&](std::istringstream& fields) -> std::string {
     for (int k = 0; k < 3; ++k) {
       std::string token;
@@ -246,19 +245,6 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
     if (ext == "obj" || ext == "stl") {
       if (head != (ext == "obj" ? "v" : "vertex")) continue;
       if (auto problem = check_numbers(fields); !problem.empty()) return problem;
-    } else if (ext == "off") {
-      if (!off_header_done) {
-        if (head.find("OFF") != std::string::npos) {
-          if (!(fields >> off_vertices_left)) continue;  // counts on the next line
-        } else {
-          off_vertices_left = std::strtol(head.c_str(), nullptr, 10);
-        }
-        off_header_done = true;
-        continue;
-      }
-      if (off_vertices_left-- <= 0) break;
-      std::istringstream again(line);
-      if (auto problem = check_numbers(again); !problem.empty()) return problem;
     }
   }
   return {};
@@ -306,6 +292,11 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
     first_line = head.substr(0, head.find('\n'));
   }
   if (ext == "xyz") return read_xyz(path, max_vertices);
+  if (ext == "off" && first_line.find("BINARY") == std::string::npos) {
+    RawMesh raw = read_off_ascii(path, max_vertices);
+    if (raw.points.empty()) throw InputError(path.string(), "no vertices could be read: an empty mesh");
+    return raw;
+  }
 
   RawMesh raw;
   RawImporter importer(raw, max_vertices);
@@ -323,12 +314,7 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
   const bool bad_index = std::any_of(raw.triangles.begin(), raw.triangles.end(), [&](const auto& t) {
     return std::any_of(t.begin(), t.end(), [&](int v) { return v < 0 || v >= static_cast<int>(raw.points.size()); });
   });
-  // OpenMesh's ASCII OFF reader does not stop at a token it cannot parse: every value after
-  // it is left uninitialised, so its result cannot be trusted and the vertex records are
-  // always checked (a linear scan). The other readers drop only the bad line.
-  const bool ascii_off = ext == "off" && first_line.find("BINARY") == std::string::npos;
-  if ((!ok || raw.points.empty() || raw.triangles.empty() || bad_index || ascii_off) &&
-      (ext == "obj" || ext == "off" || ext == "stl")) {
+  if ((!ok || raw.points.empty() || raw.triangles.empty() || bad_index) && (ext == "obj" || ext == "stl")) {
     if (auto problem = diagnose_vertex_records(path, ext); !problem.empty())
       throw InputError(path.string(), problem);
   }

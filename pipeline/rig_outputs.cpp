@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "errors.h"
+#include "skeleton.h"
 
 namespace bsc {
 namespace {
@@ -53,7 +54,10 @@ SkeletonSequence read_skeletons_json(const std::filesystem::path& path) {
   try {
     for (const auto& joint : j.at("joints")) {
       s.names.push_back(joint.at("name").get<std::string>());
-      s.parents.push_back(joint.at("parent").get<int>());
+      const auto& parent = joint.at("parent");
+      if (!parent.is_number_integer() || parent.get<long long>() < -1 || parent.get<long long>() > 1'000'000)
+        throw InputError(path.string(), "a joint's \"parent\" is not a joint index");
+      s.parents.push_back(parent.get<int>());
     }
     s.source = read_rows(j.at("source"), s.names.size());
     for (const auto& f : j.at("frames")) {
@@ -63,6 +67,8 @@ SkeletonSequence read_skeletons_json(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), std::string("not a skeletons.json file: ") + e.what());
   }
+  // Readers index parents: a bad hierarchy is refused here, not met later.
+  if (auto problem = validate_hierarchy(s.parents); !problem.empty()) throw InputError(path.string(), problem);
   return s;
 }
 

@@ -16,7 +16,8 @@ target_compile_definitions(bsc_test_support PUBLIC
 set(BSC_GLTF_CHECK_DIR "" CACHE PATH "Directory of .glb files for the glTF client checks (optional)")
 
 # One executable per test_*.cpp. Files named test_*threads*.cpp carry the label
-# "threads" (the ThreadSanitizer job runs those); test_*viewer*/engine* need the engine.
+# "threads" (the ThreadSanitizer job runs those); test_*viewer*/engine* need the engine;
+# the label "slow" marks those the sanitizer pass leaves out (see below).
 file(GLOB BSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${BSC_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -36,6 +37,11 @@ foreach(source ${BSC_TEST_SOURCES})
   endif()
   add_dependencies(${name} bsc)
   set(properties LABELS unit)
+  # Mesa (llvmpipe, EGL, OSMesa) keeps allocations LeakSanitizer reports: no leak check for
+  # the tests that open an OpenGL context (directly or through bsc-viewer).
+  if(BSC_SANITIZE MATCHES "address" AND (name MATCHES "engine" OR name MATCHES "viewer"))
+    list(APPEND properties ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   if(name STREQUAL "test_gltf_clients" AND BSC_GLTF_CHECK_DIR)
     list(APPEND properties ENVIRONMENT "BSC_GLTF_CHECK_DIR=${BSC_GLTF_CHECK_DIR}")
   endif()
@@ -50,6 +56,12 @@ foreach(source ${BSC_TEST_SOURCES})
   if(name STREQUAL "test_gltf_clients")
     list(APPEND labels gltf-clients)
   endif()
+  # "slow": too slow under the sanitizers for CI (scripts/test.sh runs them in the release
+  # pass only): repeated full runs of the job (faults), many shapes through every stage,
+  # the viewer started once per bad file.
+  if(name MATCHES "faults" OR name STREQUAL "test_bad_input_shapes" OR name STREQUAL "test_bad_input_viewer")
+    list(APPEND labels slow)
+  endif()
   if(NOT labels STREQUAL "unit")
     set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
     file(WRITE "${label_script}"
@@ -61,3 +73,7 @@ endforeach()
 # bsc-gltf-check FILE...: the client checks on any .glb / .gltf (scripts/check-gltf.sh).
 add_executable(bsc-gltf-check ${CMAKE_CURRENT_SOURCE_DIR}/tools/bsc_gltf_check.cpp)
 target_link_libraries(bsc-gltf-check PRIVATE bsc_test_support)
+
+# bsc-subdivide IN OUT N: Loop subdivision (scripts/scale-check.sh builds its large meshes).
+add_executable(bsc-subdivide ${CMAKE_CURRENT_SOURCE_DIR}/tools/bsc_subdivide.cpp)
+target_link_libraries(bsc-subdivide PRIVATE bsc_pipeline)
