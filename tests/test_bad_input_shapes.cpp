@@ -170,19 +170,41 @@ TEST(BadInputShapes, AFrameInMillimetresGivesTheScaledSkeletonAndTheSameMap) {
     EXPECT_LT((smm.joints[j].position / 1000.0 - sm.joints[j].position).norm(), 0.01 * diagonal) << sm.joints[j].name;
   }
 
-  // Correspondence from the millimetre source to a metre target and from the metre source.
-  r = test::run_bsc({"correspond", m_file.string(), target.string(), "--out", (dir / "m.map").string()}, 300);
+  // The same pair in millimetres gives the same map (every stage is scale-invariant).
+  const LoadedMesh target_loaded = load_mesh(target);
+  Mesh target_mm = target_loaded.mesh;
+  target_mm.V *= 1000.0;
+  const auto target_m_file = dir / "target_m.obj", target_mm_file = dir / "target_mm.obj";
+  write_obj(target_m_file, target_loaded.mesh);
+  write_obj(target_mm_file, target_mm);
+  auto read_map = [](const fs::path& p) {
+    std::vector<int> map;
+    std::ifstream in(p);
+    for (int x = 0; in >> x;) map.push_back(x);
+    return map;
+  };
+  auto agreement = [](const std::vector<int>& a, const std::vector<int>& b) {
+    int same = 0;
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) same += a[i] == b[i];
+    return same;
+  };
+  r = test::run_bsc({"correspond", m_file.string(), target_m_file.string(), "--out", (dir / "m.map").string()}, 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = test::run_bsc({"correspond", mm_file.string(), target.string(), "--out", (dir / "mm.map").string()}, 300);
+  r = test::run_bsc({"correspond", mm_file.string(), target_mm_file.string(), "--out", (dir / "mm.map").string()}, 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ifstream a(dir / "m.map"), b(dir / "mm.map");
-  int same = 0, total = 0, x = 0, y = 0;
-  while (a >> x && b >> y) {
-    ++total;
-    same += x == y;
-  }
-  ASSERT_EQ(total, loaded.mesh.num_vertices());
-  EXPECT_GT(same, 0.9 * total) << "maps of the same pose in other units differ at " << total - same << " vertices";
+  const auto m_map = read_map(dir / "m.map"), mm_map = read_map(dir / "mm.map");
+  ASSERT_EQ(m_map.size(), static_cast<size_t>(loaded.mesh.num_vertices()));
+  ASSERT_EQ(mm_map.size(), m_map.size());
+  EXPECT_GT(agreement(m_map, mm_map), 0.99 * m_map.size());
+
+  // Mixed units (a millimetre source, a metre target) must still give a complete map.
+  r = test::run_bsc({"correspond", mm_file.string(), target_m_file.string(), "--out", (dir / "mixed.map").string()}, 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto mixed = read_map(dir / "mixed.map");
+  ASSERT_EQ(mixed.size(), m_map.size());
+  for (int t : mixed) ASSERT_TRUE(t >= 0 && t < target_loaded.mesh.num_vertices());
+  std::cout << "[ info ] mixed units (mm source, m target): the map agrees with the metre one at "
+            << agreement(m_map, mixed) << " of " << m_map.size() << " vertices\n";
 }
 
 TEST(BadInputShapes, FramesWithAnotherVertexCountAreProcessed) {

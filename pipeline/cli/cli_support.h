@@ -20,7 +20,7 @@ CancelToken& interrupt_token();
 void install_interrupt_handlers();
 
 // The vertex limit of the heavy stages (skeleton, correspondence, rig): their memory grows
-// with the vertex count (about 2.5 kB per vertex at the peak), so larger meshes are refused
+// with the vertex count (`bsc skeleton` peaks at about 2.8 kB per vertex: 444 MB at 160k), so larger meshes are refused
 // on load with a message instead of running the machine out of memory. `--max-vertices N`
 // raises it up to the loaders' hard limit (kMaxFileVertices).
 constexpr long long kDefaultMaxVertices = 500'000;
