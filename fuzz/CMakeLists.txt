@@ -9,7 +9,7 @@ endif()
 set(BSC_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 set(P ${CMAKE_SOURCE_DIR}/pipeline)
 add_library(bsc_fuzz_readers STATIC
-  ${P}/mesh_io.cpp ${P}/mesh_headers.cpp ${P}/off_reader.cpp ${P}/validation.cpp ${P}/topology.cpp ${P}/mesh.cpp
+  ${P}/mesh_io.cpp ${P}/mesh_headers.cpp ${P}/off_reader.cpp ${P}/obj_reader.cpp ${P}/validation.cpp ${P}/topology.cpp ${P}/mesh.cpp
   ${P}/atomic_file.cpp ${P}/skeleton.cpp ${P}/rig_outputs.cpp ${P}/gltf_import.cpp ${P}/rig.cpp
   ${P}/gltf_bones.cpp ${P}/skinning.cpp)
 target_include_directories(bsc_fuzz_readers PUBLIC ${P} ${CMAKE_CURRENT_SOURCE_DIR})

@@ -180,6 +180,10 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
     if (words.empty()) continue;
     const std::string_view key = words[0];
     const std::string where = "header line " + std::to_string(line_number) + ": ";
+    // OpenMesh's PLY reader can loop on a header with control bytes: only text is let through.
+    for (char ch : line)
+      if (!std::isprint(static_cast<unsigned char>(ch)) && ch != '\t')
+        refuse(where + "a header line holds a byte that is not text");
     if (key == "end_header") {
       ended = true;
       break;
@@ -189,6 +193,7 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
       if (words.size() < 2 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
                                words[1] != "binary_big_endian"))
         refuse(where + "unknown format '" + printable(words.size() > 1 ? words[1] : "") + "'");
+      if (words.size() != 3 || words[2] != "1.0") refuse(where + "the format version must be 1.0");
       format = std::string(words[1]);
     } else if (key == "element") {
       Element e;

@@ -1,8 +1,6 @@
 #include "mesh_io.h"
 
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
-#include <OpenMesh/Core/IO/reader/OBJReader.hh>
-#include <OpenMesh/Core/IO/reader/OFFReader.hh>
 #include <OpenMesh/Core/IO/reader/PLYReader.hh>
 #include <OpenMesh/Core/IO/reader/STLReader.hh>
 #include <OpenMesh/Core/System/omstream.hh>
@@ -17,6 +15,7 @@
 #include "atomic_file.h"
 #include "errors.h"
 #include "mesh_headers.h"
+#include "obj_reader.h"
 #include "off_reader.h"
 
 namespace bsc {
@@ -120,13 +119,9 @@ class RawImporter final : public OMIO::BaseImporter {
 // created on demand and never destroyed (each constructor registers the reader with
 // OpenMesh's IOManager, which keeps the pointer).
 struct ReaderSet {
-  OMIO::_OBJReader_ obj;
-  OMIO::_OFFReader_ off;
   OMIO::_PLYReader_ ply;
   OMIO::_STLReader_ stl;
   OMIO::BaseReader* for_extension(const std::string& ext) {
-    if (ext == "obj") return &obj;
-    if (ext == "off") return &off;
     if (ext == "ply") return &ply;
     if (ext == "stl" || ext == "stla" || ext == "stlb") return &stl;
     return nullptr;
@@ -249,8 +244,8 @@ RawMesh read_xyz(const std::filesystem::path& path, long long max_vertices) {
   return raw;
 }
 
-// OpenMesh's OBJ and STL readers skip a vertex whose coordinates do not parse ("nan",
-// "1,5", "inf"), which later shows up as a confusing bad index or a missing face. When a read looks wrong, scan the
+// OpenMesh's STL reader skips a vertex whose coordinates do not parse ("nan", "1,5",
+// "inf"), which later shows up as a missing face. When a read looks wrong, scan the
 // vertex records ourselves to name the line and the token. Returns an empty string when
 // every vertex record holds three finite numbers.
 std::string diagnose_vertex_records(const std::filesystem::path& path, const std::string& ext) {
@@ -275,8 +270,8 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
     std::istringstream fields(line);
     std::string head;
     if (!(fields >> head) || head[0] == '#') continue;
-    if (ext == "obj" || ext == "stl") {
-      if (head != (ext == "obj" ? "v" : "vertex")) continue;
+    if (ext == "stl") {
+      if (head != "vertex") continue;
       if (auto problem = check_numbers(fields); !problem.empty()) return problem;
     }
   }
@@ -326,9 +321,12 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
   }
   if (ext == "xyz") return read_xyz(path, max_vertices);
   if (ext == "obj") check_obj_counts(path, max_vertices);
-  if (ext == "off" && first_line.find("BINARY") == std::string::npos) {
-    RawMesh raw = read_off_ascii(path, max_vertices);
-    if (raw.points.empty()) throw InputError(path.string(), "no vertices could be read: an empty mesh");
+  if (ext == "off" || ext == "obj") {
+    RawMesh raw = ext == "obj"                                          ? read_obj(path, max_vertices)
+                  : first_line.find("BINARY") == std::string::npos ? read_off_ascii(path, max_vertices)
+                                                                      : read_off_binary(path, max_vertices);
+    if (raw.points.empty())
+      throw InputError(path.string(), "no vertices could be read: not a valid ." + ext + " file, or an empty mesh");
     return raw;
   }
 
@@ -348,7 +346,7 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
   const bool bad_index = std::any_of(raw.triangles.begin(), raw.triangles.end(), [&](const auto& t) {
     return std::any_of(t.begin(), t.end(), [&](int v) { return v < 0 || v >= static_cast<int>(raw.points.size()); });
   });
-  if ((!ok || raw.points.empty() || raw.triangles.empty() || bad_index) && (ext == "obj" || ext == "stl")) {
+  if ((!ok || raw.points.empty() || raw.triangles.empty() || bad_index) && ext == "stl") {
     if (auto problem = diagnose_vertex_records(path, ext); !problem.empty())
       throw InputError(path.string(), problem);
   }

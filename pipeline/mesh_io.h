@@ -1,6 +1,7 @@
 #pragma once
-// Reading meshes (OBJ, OFF, PLY, STL through OpenMesh; XYZ point sets) into raw
-// arrays, before validation. See validation.h for what is checked on load.
+// Reading meshes into raw arrays, before validation: OBJ and OFF by the project's own
+// readers (obj_reader.h, off_reader.h), PLY and STL through OpenMesh behind cheap header
+// checks (mesh_headers.h), XYZ point sets. See validation.h for what is checked on load.
 #include <array>
 #include <filesystem>
 #include <string>

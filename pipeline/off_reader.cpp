@@ -3,6 +3,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string_view>
@@ -133,6 +135,107 @@ RawMesh read_off_ascii(const std::filesystem::path& path, long long max_vertices
     if (corners > 3) ++raw.polygons_triangulated;
     if (static_cast<long long>(raw.triangles.size()) + corners - 2 > max_triangles)
       lines.fail("more than " + std::to_string(max_triangles) + " faces, the limit (see --max-vertices)");
+    for (std::size_t k = 1; k + 1 < face.size(); ++k) raw.triangles.push_back({face[0], face[k], face[k + 1]});
+  }
+  return raw;
+}
+
+namespace {
+
+// Binary OFF (Geomview): after the "OFF BINARY" line, int32 vertex, face and edge counts;
+// per vertex 3 floats (+3 normal with N, +4 colour with C, +2 texture with ST); per face
+// an int32 corner count, the indices, an int32 colour count and that many floats.
+class BinaryCursor {
+ public:
+  BinaryCursor(std::string_view bytes, std::size_t pos, bool big_endian)
+      : bytes_(bytes), pos_(pos), big_(big_endian) {}
+  bool has(std::size_t n) const { return bytes_.size() - pos_ >= n; }
+  std::uint32_t word() {
+    const auto* b = reinterpret_cast<const unsigned char*>(bytes_.data() + pos_);
+    pos_ += 4;
+    return big_ ? (std::uint32_t{b[0]} << 24 | std::uint32_t{b[1]} << 16 | std::uint32_t{b[2]} << 8 | b[3])
+                : (std::uint32_t{b[3]} << 24 | std::uint32_t{b[2]} << 16 | std::uint32_t{b[1]} << 8 | b[0]);
+  }
+  std::int32_t integer() { return static_cast<std::int32_t>(word()); }
+  float real() {
+    const std::uint32_t w = word();
+    float f;
+    std::memcpy(&f, &w, 4);
+    return f;
+  }
+  void skip(std::size_t n) { pos_ += n; }
+  std::size_t remaining() const { return bytes_.size() - pos_; }
+
+ private:
+  std::string_view bytes_;
+  std::size_t pos_;
+  bool big_;
+};
+
+}  // namespace
+
+RawMesh read_off_binary(const std::filesystem::path& path, long long max_vertices) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "cannot open the file for reading");
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  auto fail = [&](const std::string& why) -> void { throw InputError(path.string(), "binary OFF: " + why); };
+  const auto eol = bytes.find('\n');
+  if (eol == std::string::npos) fail("no header line");
+  const std::string_view magic = std::string_view(bytes).substr(0, bytes.find_first_of(" \t\r\n"));
+  if (magic.find('4') != std::string_view::npos || magic.find('n') != std::string_view::npos)
+    fail("4OFF and nOFF (other dimensions than 3) are not supported");
+  const std::string_view prefix = magic.substr(0, magic.size() >= 3 ? magic.size() - 3 : 0);
+  const std::size_t vertex_floats = 3 + (prefix.find('N') != std::string_view::npos ? 3 : 0) +
+                                    (prefix.find('C') != std::string_view::npos ? 4 : 0) +
+                                    (prefix.find("ST") != std::string_view::npos ? 2 : 0);
+  // The format says big-endian; some writers use the host order: take the reading whose
+  // counts the file can hold.
+  const std::size_t start = eol + 1;
+  if (bytes.size() < start + 12) fail("truncated header");
+  bool big = true;
+  for (bool candidate : {true, false}) {
+    BinaryCursor c(bytes, start, candidate);
+    const long long v = c.integer(), f = c.integer();
+    c.integer();
+    if (v >= 0 && f >= 0 && static_cast<long double>(v) * vertex_floats * 4 + static_cast<long double>(f) * 8 <= c.remaining()) {
+      big = candidate;
+      break;
+    }
+    if (!candidate) fail("the counts do not fit the file (truncated or corrupt)");
+  }
+  BinaryCursor c(bytes, start, big);
+  const long long vertices = c.integer(), faces = c.integer();
+  c.integer();
+  if (vertices > max_vertices)
+    fail("the header declares " + std::to_string(vertices) + " vertices, more than the limit of " + std::to_string(max_vertices));
+  RawMesh raw;
+  raw.points.reserve(static_cast<std::size_t>(vertices));
+  for (long long v = 0; v < vertices; ++v) {
+    if (!c.has(4 * vertex_floats)) fail("truncated in vertex " + std::to_string(v));
+    const double x = c.real(), y = c.real(), z = c.real();
+    c.skip(4 * (vertex_floats - 3));
+    raw.points.emplace_back(x, y, z);  // non-finite values are reported by validation
+  }
+  const long long max_triangles = kFacesPerVertexLimit * max_vertices;
+  std::vector<int> face;
+  for (long long f = 0; f < faces; ++f) {
+    if (!c.has(4)) fail("truncated in face " + std::to_string(f));
+    const long long corners = c.integer();
+    if (corners < 0 || !c.has(4 * static_cast<std::size_t>(corners) + 4))
+      fail("face " + std::to_string(f) + " declares " + std::to_string(corners) + " corners (truncated or corrupt)");
+    face.resize(static_cast<std::size_t>(corners));
+    for (auto& index : face) index = c.integer();
+    const long long colours = c.integer();
+    if (colours < 0 || colours > 4 || !c.has(4 * static_cast<std::size_t>(colours)))
+      fail("face " + std::to_string(f) + " declares " + std::to_string(colours) + " colour values");
+    c.skip(4 * static_cast<std::size_t>(colours));
+    if (corners < 3) {
+      ++raw.short_faces;
+      continue;
+    }
+    if (corners > 3) ++raw.polygons_triangulated;
+    if (static_cast<long long>(raw.triangles.size()) + corners - 2 > max_triangles)
+      fail("more than " + std::to_string(max_triangles) + " faces, the limit (see --max-vertices)");
     for (std::size_t k = 1; k + 1 < face.size(); ++k) raw.triangles.push_back({face[0], face[k], face[k + 1]});
   }
   return raw;

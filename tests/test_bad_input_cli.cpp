@@ -143,7 +143,7 @@ TEST(BadInputCli, OutputsThatCannotBeWrittenAreRefused) {
   // which refuses new files even to root), or is a file.
   const auto plain = dir / "plain.txt";
   test::write_text(plain, "x");
-  for (const std::string out : {(plain / "rig").string(), std::string("/proc/bsc-no-such-dir"), plain.string(),
+  for (const std::string& out : {(plain / "rig").string(), std::string("/proc/bsc-no-such-dir"), plain.string(),
                                 std::string("/dev/full")}) {
     r = test::run_bsc({"rig", "--quiet", "--source", good, "--frames", good, "--out", out}, 120);
     EXPECT_EQ(r.exit_code, 2) << out << ": " << r.err;

@@ -39,6 +39,11 @@ const std::vector<BadMesh>& unusable_meshes() {
       {"bad_number.xyz", "not a number"},
       {"a_directory.obj", "is a directory"},
       {"unknown_format.dat", "unknown mesh format"},
+      // Found by the fuzzers (OpenMesh's readers hung or aborted on them).
+      {"fuzz_ascii_off_hang.off", "three coordinates"},
+      {"fuzz_binary_off_hang.off", "no vertices"},
+      {"fuzz_obj_abort.obj", "bad face corner"},
+      {"fuzz_ply_header_loop.ply", "not text"},
   };
   return files;
 }
