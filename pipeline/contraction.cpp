@@ -141,6 +141,8 @@ ContractionResult contract_mesh(const Mesh& mesh, const ContractionOptions& opti
       wh[i] = std::min(options.initial_attraction_weight * ratio, options.max_attraction_weight);
     }
   }
+  // An early stop (converged, stalled) still finishes the stage.
+  if (progress && result.iterations < options.max_iterations) progress(options.max_iterations, options.max_iterations);
   return result;
 }
 

@@ -50,7 +50,9 @@ Mesh chair() {
 // naming the file. Anything else (a signal, a timeout, an internal error) fails.
 void expect_result_or_refusal(const test::CommandResult& r, const std::string& file, const std::string& what) {
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << what << ": exit " << r.exit_code << "\n" << r.err;
-  if (r.exit_code == 2) EXPECT_TRUE(test::contains_text(r.err, file)) << what << ": " << r.err;
+  if (r.exit_code == 2) {
+    EXPECT_TRUE(test::contains_text(r.err, file)) << what << ": " << r.err;
+  }
 }
 
 struct Shape {
@@ -83,10 +85,12 @@ TEST(BadInputShapes, SkeletonGivesAResultOrAClearRefusal) {
     EXPECT_GE(s.size(), 1) << shape.name;
     const auto summary = nlohmann::json::parse(r.out);
     // Not a person: that is reported, not hidden.
-    if (shape.name == "sphere" || shape.name == "torus")
+    if (shape.name == "sphere" || shape.name == "torus") {
       EXPECT_FALSE(summary.value("human", false)) << shape.name << ": " << r.out;
-    if (shape.name == "two_components")
+    }
+    if (shape.name == "two_components") {
       EXPECT_TRUE(test::contains_text(summary["notes"].dump(), "component")) << r.out;
+    }
   }
 }
 

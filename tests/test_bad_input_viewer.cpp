@@ -46,7 +46,9 @@ TEST(BadInputViewer, ABadFrameAmongGoodOnesDoesNotCrash) {
                                good.string(), "--frames", good.string(), bad});
     // Exit 0 (the good frame shown) or 2 naming the bad file; never a signal or a timeout.
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2) << name << ": exit " << r.exit_code << ": " << r.err;
-    if (r.exit_code == 2) EXPECT_TRUE(test::contains_text(r.err, bad)) << r.err;
+    if (r.exit_code == 2) {
+      EXPECT_TRUE(test::contains_text(r.err, bad)) << r.err;
+    }
   }
 }
 
