@@ -178,6 +178,17 @@ std::string over_limit_message(long long max_vertices) {
          " faces, the limit (see --max-vertices)";
 }
 
+std::string first_record_line(const std::string& text) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const auto eol = std::min(text.find('\n', pos), text.size());
+    const auto start = text.find_first_not_of(" \t\r", pos);
+    if (start < eol && text[start] != '#') return text.substr(start, eol - start);
+    pos = eol + 1;
+  }
+  return {};
+}
+
 // OBJ declares no counts: its vertex ("v ") and face ("f ") records are counted by a fast
 // scan (about 1 GB/s) so that a file above the limit is refused before OpenMesh parses it.
 void check_obj_counts(const std::filesystem::path& path, long long max_vertices) {
@@ -301,7 +312,7 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
   if (!std::filesystem::is_regular_file(status))
     throw InputError(path.string(), "is not a regular file");
   const std::string ext = lower_extension(path);
-  std::string first_line;
+  std::string first_line;  // the first line that is not a comment (OFF: the magic)
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path.string(), "cannot open the file for reading");
@@ -317,7 +328,7 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
                                           "' (supported: .obj .off .ply .stl .xyz)");
     }
     check_mesh_header(path.string(), ext, head, std::filesystem::file_size(path, ec), max_vertices);
-    first_line = head.substr(0, head.find('\n'));
+    first_line = first_record_line(head);
   }
   if (ext == "xyz") return read_xyz(path, max_vertices);
   if (ext == "obj") check_obj_counts(path, max_vertices);

@@ -179,9 +179,16 @@ RawMesh read_off_binary(const std::filesystem::path& path, long long max_vertice
   if (!in) throw InputError(path.string(), "cannot open the file for reading");
   const std::string bytes(std::istreambuf_iterator<char>(in), {});
   auto fail = [&](const std::string& why) -> void { throw InputError(path.string(), "binary OFF: " + why); };
-  const auto eol = bytes.find('\n');
+  // The magic line, after any comment lines.
+  std::size_t line = 0;
+  while (line < bytes.size() && (bytes[line] == '#' || bytes[line] == '\n' || bytes[line] == '\r')) {
+    const auto next = bytes.find('\n', line);
+    line = next == std::string::npos ? bytes.size() : next + 1;
+  }
+  const auto eol = bytes.find('\n', line);
   if (eol == std::string::npos) fail("no header line");
-  const std::string_view magic = std::string_view(bytes).substr(0, bytes.find_first_of(" \t\r\n"));
+  const std::string_view header = std::string_view(bytes).substr(line, eol - line);
+  const std::string_view magic = header.substr(0, header.find_first_of(" \t\r"));
   if (magic.find('4') != std::string_view::npos || magic.find('n') != std::string_view::npos)
     fail("4OFF and nOFF (other dimensions than 3) are not supported");
   const std::string_view prefix = magic.substr(0, magic.size() >= 3 ? magic.size() - 3 : 0);

@@ -2,6 +2,7 @@
 // real data when it is present.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 
 #include "errors.h"
@@ -216,6 +217,40 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"inconsistent_orientation.obj", "inconsistent_orientation"},
                       BadFile{"a_directory.obj", "is a directory"}, BadFile{"unknown_format.dat", "unknown mesh format"},
                       BadFile{"bad_number.xyz", "not a number"}, BadFile{"no_such_file.obj", "no such file"}));
+
+// Binary OFF in both byte orders (the format's big-endian and the host order some writers
+// use), with a comment line before the magic.
+TEST(OffBinary, ReadsBothByteOrders) {
+  const Mesh sphere = test::icosphere(2);
+  for (bool big : {true, false}) {
+    std::string bytes = "# written by a test\nOFF BINARY\n";
+    auto word = [&](uint32_t w) {
+      for (int k = 0; k < 4; ++k) bytes += static_cast<char>(big ? w >> (24 - 8 * k) : w >> (8 * k));
+    };
+    word(static_cast<uint32_t>(sphere.V.rows()));
+    word(static_cast<uint32_t>(sphere.F.rows()));
+    word(0);
+    for (int v = 0; v < sphere.V.rows(); ++v)
+      for (int k = 0; k < 3; ++k) {
+        const float x = static_cast<float>(sphere.V(v, k));
+        uint32_t w;
+        std::memcpy(&w, &x, 4);
+        word(w);
+      }
+    for (int f = 0; f < sphere.F.rows(); ++f) {
+      word(3);
+      for (int k = 0; k < 3; ++k) word(static_cast<uint32_t>(sphere.F(f, k)));
+      word(0);  // no colour
+    }
+    test::TempDir dir;
+    test::write_text(dir / "b.off", bytes);
+    const LoadedMesh loaded = load_mesh(dir / "b.off");
+    EXPECT_EQ(loaded.mesh.F, sphere.F) << (big ? "big" : "little") << "-endian";
+    EXPECT_LT((loaded.mesh.V - sphere.V).cwiseAbs().maxCoeff(), 1e-6);
+    test::write_text(dir / "cut.off", bytes.substr(0, bytes.size() - 7));
+    EXPECT_THROW(read_raw_mesh(dir / "cut.off"), InputError);
+  }
+}
 
 // The hard limit and a caller's limit: refused with the limit named, before the vertices
 // past it are stored.
