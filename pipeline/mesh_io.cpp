@@ -1,8 +1,6 @@
 #include "mesh_io.h"
 
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
-#include <OpenMesh/Core/IO/reader/OBJReader.hh>
-#include <OpenMesh/Core/IO/reader/OFFReader.hh>
 #include <OpenMesh/Core/IO/reader/PLYReader.hh>
 #include <OpenMesh/Core/IO/reader/STLReader.hh>
 #include <OpenMesh/Core/System/omstream.hh>
@@ -16,6 +14,9 @@
 
 #include "atomic_file.h"
 #include "errors.h"
+#include "mesh_headers.h"
+#include "obj_reader.h"
+#include "off_reader.h"
 
 namespace bsc {
 namespace {
@@ -28,12 +29,21 @@ namespace OMIO = OpenMesh::IO;
 // are exactly what validation must see.
 class RawImporter final : public OMIO::BaseImporter {
  public:
-  explicit RawImporter(RawMesh& raw) : raw_(raw) {}
+  RawImporter(RawMesh& raw, long long max_vertices)
+      : raw_(raw), max_vertices_(max_vertices), max_triangles_(kFacesPerVertexLimit * max_vertices) {}
+
+  // Set when the file holds more vertices or faces than the limit: the rest of the file is
+  // then read without being stored (OpenMesh's readers cannot be stopped from outside).
+  bool over_limit() const { return over_limit_; }
 
   OM::VertexHandle add_vertex(const OM::Vec3f& p) override {
     return add_vertex(OM::Vec3d(p[0], p[1], p[2]));
   }
   OM::VertexHandle add_vertex(const OM::Vec3d& p) override {
+    if (static_cast<long long>(raw_.points.size()) >= max_vertices_) {
+      over_limit_ = true;
+      return OM::VertexHandle();
+    }
     raw_.points.emplace_back(p[0], p[1], p[2]);
     return OM::VertexHandle(static_cast<int>(raw_.points.size()) - 1);
   }
@@ -42,6 +52,10 @@ class RawImporter final : public OMIO::BaseImporter {
   OM::FaceHandle add_face(const VHandles& corners) override {
     if (corners.size() < 3) {
       ++raw_.short_faces;
+      return OM::FaceHandle();
+    }
+    if (over_limit_ || static_cast<long long>(raw_.triangles.size() + corners.size()) > max_triangles_) {
+      over_limit_ = true;
       return OM::FaceHandle();
     }
     if (corners.size() > 3) ++raw_.polygons_triangulated;
@@ -95,6 +109,9 @@ class RawImporter final : public OMIO::BaseImporter {
 
  private:
   RawMesh& raw_;
+  long long max_vertices_;
+  long long max_triangles_;
+  bool over_limit_ = false;
 };
 
 // OpenMesh's reader objects keep per-file state in members, so one instance must not
@@ -102,13 +119,9 @@ class RawImporter final : public OMIO::BaseImporter {
 // created on demand and never destroyed (each constructor registers the reader with
 // OpenMesh's IOManager, which keeps the pointer).
 struct ReaderSet {
-  OMIO::_OBJReader_ obj;
-  OMIO::_OFFReader_ off;
   OMIO::_PLYReader_ ply;
   OMIO::_STLReader_ stl;
   OMIO::BaseReader* for_extension(const std::string& ext) {
-    if (ext == "obj") return &obj;
-    if (ext == "off") return &off;
     if (ext == "ply") return &ply;
     if (ext == "stl" || ext == "stla" || ext == "stlb") return &stl;
     return nullptr;
@@ -152,8 +165,65 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
+// A token of the file for a message: printable and short (junk files hold any bytes).
+std::string printable_token(const std::string& token) {
+  std::string out = "'";
+  for (char c : token.substr(0, 24)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  return out + (token.size() > 24 ? "...'" : "'");
+}
+
+std::string over_limit_message(long long max_vertices) {
+  return "holds more than " + std::to_string(max_vertices) + " vertices or " +
+         std::to_string(kFacesPerVertexLimit * max_vertices) +
+         " faces, the limit (see --max-vertices)";
+}
+
+std::string first_record_line(const std::string& text) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const auto eol = std::min(text.find('\n', pos), text.size());
+    const auto start = text.find_first_not_of(" \t\r", pos);
+    if (start < eol && text[start] != '#') return text.substr(start, eol - start);
+    pos = eol + 1;
+  }
+  return {};
+}
+
+// OBJ declares no counts: its vertex ("v ") and face ("f ") records are counted by a fast
+// scan (about 1 GB/s) so that a file above the limit is refused before OpenMesh parses it.
+void check_obj_counts(const std::filesystem::path& path, long long max_vertices) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> buffer(1 << 20);
+  long long vertices = 0, faces = 0;
+  char previous = '\n', record = 0;  // record: the first character of the current line
+  bool at_second = false;             // the next character decides "v " / "f "
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const std::streamsize got = in.gcount();
+    for (std::streamsize i = 0; i < got; ++i) {
+      const char c = buffer[i];
+      if (at_second) {
+        at_second = false;
+        if (c == ' ' || c == '\t') {
+          if (record == 'v') ++vertices;
+          else ++faces;
+        }
+      }
+      if (previous == '\n' && (c == 'v' || c == 'f')) {
+        record = c;
+        at_second = true;
+      }
+      previous = c;
+    }
+  }
+  if (vertices > max_vertices || faces > kFacesPerVertexLimit * max_vertices)
+    throw InputError(path.string(), "holds " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
+                                        " faces, more than the limit of " + std::to_string(max_vertices) +
+                                        " vertices (see --max-vertices)");
+}
+
 // One point per line: "x y z" (further columns, e.g. normals, ignored); '#' comments.
-RawMesh read_xyz(const std::filesystem::path& path) {
+RawMesh read_xyz(const std::filesystem::path& path, long long max_vertices) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "cannot open the file for reading");
   RawMesh raw;
@@ -175,24 +245,24 @@ RawMesh read_xyz(const std::filesystem::path& path) {
       value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0') {
         throw InputError(path.string(), "line " + std::to_string(line_number) +
-                                            ": '" + token + "' is not a number");
+                                            ": " + printable_token(token) + " is not a number");
       }
     }
+    if (static_cast<long long>(raw.points.size()) >= max_vertices)
+      throw InputError(path.string(), over_limit_message(max_vertices));
     raw.points.emplace_back(xyz[0], xyz[1], xyz[2]);
   }
   return raw;
 }
 
-// OpenMesh's text readers skip a vertex whose coordinates do not parse ("nan", "1,5",
-// "inf"), which later shows up as a confusing bad index. When a read looks wrong, scan the
+// OpenMesh's STL reader skips a vertex whose coordinates do not parse ("nan", "1,5",
+// "inf"), which later shows up as a missing face. When a read looks wrong, scan the
 // vertex records ourselves to name the line and the token. Returns an empty string when
 // every vertex record holds three finite numbers.
 std::string diagnose_vertex_records(const std::filesystem::path& path, const std::string& ext) {
   std::ifstream in(path);
   std::string line;
   int line_number = 0;
-  long off_vertices_left = -1;  // OFF: vertex lines still expected after the header
-  bool off_header_done = false;
   auto check_numbers = [&](std::istringstream& fields) -> std::string {
     for (int k = 0; k < 3; ++k) {
       std::string token;
@@ -200,9 +270,9 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
       char* end = nullptr;
       const double value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0')
-        return "line " + std::to_string(line_number) + ": '" + token + "' is not a number";
+        return "line " + std::to_string(line_number) + ": " + printable_token(token) + " is not a number";
       if (!std::isfinite(value))
-        return "line " + std::to_string(line_number) + ": non-finite coordinate '" + token + "' (NaN or Inf)";
+        return "line " + std::to_string(line_number) + ": non-finite coordinate " + printable_token(token) + " (NaN or Inf)";
     }
     return {};
   };
@@ -211,22 +281,9 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
     std::istringstream fields(line);
     std::string head;
     if (!(fields >> head) || head[0] == '#') continue;
-    if (ext == "obj") {
-      if (head != "v") continue;
+    if (ext == "stl") {
+      if (head != "vertex") continue;
       if (auto problem = check_numbers(fields); !problem.empty()) return problem;
-    } else if (ext == "off") {
-      if (!off_header_done) {
-        if (head.find("OFF") != std::string::npos) {
-          if (!(fields >> off_vertices_left)) continue;  // counts on the next line
-        } else {
-          off_vertices_left = std::strtol(head.c_str(), nullptr, 10);
-        }
-        off_header_done = true;
-        continue;
-      }
-      if (off_vertices_left-- <= 0) break;
-      std::istringstream again(line);
-      if (auto problem = check_numbers(again); !problem.empty()) return problem;
     }
   }
   return {};
@@ -244,7 +301,8 @@ bool is_supported_mesh_extension(const std::string& extension) {
   return std::find(all.begin(), all.end(), extension) != all.end();
 }
 
-RawMesh read_raw_mesh(const std::filesystem::path& path) {
+RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices) {
+  max_vertices = std::clamp<long long>(max_vertices, 1, kMaxFileVertices);
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status))
@@ -253,22 +311,38 @@ RawMesh read_raw_mesh(const std::filesystem::path& path) {
     throw InputError(path.string(), "is a directory, not a mesh file");
   if (!std::filesystem::is_regular_file(status))
     throw InputError(path.string(), "is not a regular file");
+  const std::string ext = lower_extension(path);
+  std::string first_line;  // the first line that is not a comment (OFF: the magic)
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path.string(), "cannot open the file for reading");
-    if (probe.peek() == std::ifstream::traits_type::eof())
+    std::string head(kMeshHeaderBytes, '\0');
+    probe.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(probe.gcount()));
+    if (head.empty()) {
+      if (probe.bad()) throw InputError(path.string(), "cannot read the file");
       throw InputError(path.string(), "the file is empty");
+    }
+    if (!is_supported_mesh_extension(ext)) {
+      throw InputError(path.string(), "unknown mesh format '." + ext +
+                                          "' (supported: .obj .off .ply .stl .xyz)");
+    }
+    check_mesh_header(path.string(), ext, head, std::filesystem::file_size(path, ec), max_vertices);
+    first_line = first_record_line(head);
   }
-
-  const std::string ext = lower_extension(path);
-  if (ext == "xyz") return read_xyz(path);
-  if (!is_supported_mesh_extension(ext)) {
-    throw InputError(path.string(), "unknown mesh format '." + ext +
-                                        "' (supported: .obj .off .ply .stl .xyz)");
+  if (ext == "xyz") return read_xyz(path, max_vertices);
+  if (ext == "obj") check_obj_counts(path, max_vertices);
+  if (ext == "off" || ext == "obj") {
+    RawMesh raw = ext == "obj"                                          ? read_obj(path, max_vertices)
+                  : first_line.find("BINARY") == std::string::npos ? read_off_ascii(path, max_vertices)
+                                                                      : read_off_binary(path, max_vertices);
+    if (raw.points.empty())
+      throw InputError(path.string(), "no vertices could be read: not a valid ." + ext + " file, or an empty mesh");
+    return raw;
   }
 
   RawMesh raw;
-  RawImporter importer(raw);
+  RawImporter importer(raw, max_vertices);
   OMIO::Options options;
   ReaderSet* readers = reader_pool().acquire();
   bool ok = false;
@@ -279,10 +353,11 @@ RawMesh read_raw_mesh(const std::filesystem::path& path) {
     throw InputError(path.string(), std::string("cannot parse the file: ") + e.what());
   }
   reader_pool().release(readers);
+  if (importer.over_limit()) throw InputError(path.string(), over_limit_message(max_vertices));
   const bool bad_index = std::any_of(raw.triangles.begin(), raw.triangles.end(), [&](const auto& t) {
     return std::any_of(t.begin(), t.end(), [&](int v) { return v < 0 || v >= static_cast<int>(raw.points.size()); });
   });
-  if ((!ok || raw.points.empty() || bad_index) && (ext == "obj" || ext == "off")) {
+  if ((!ok || raw.points.empty() || raw.triangles.empty() || bad_index) && ext == "stl") {
     if (auto problem = diagnose_vertex_records(path, ext); !problem.empty())
       throw InputError(path.string(), problem);
   }
