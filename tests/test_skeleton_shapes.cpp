@@ -50,7 +50,8 @@ TEST(Contraction, CapsuleCollapsesOntoItsAxis) {
   const ContractionResult r = contract_mesh(c, {}, nullptr, [&](int done, int) { steps = done; });
   EXPECT_LT(r.volume_ratio, 1e-3);
   EXPECT_LT(r.area_ratio, 0.05);
-  EXPECT_EQ(steps, r.iterations);
+  EXPECT_EQ(steps, ContractionOptions{}.max_iterations);  // an early stop ends the bar too
+  EXPECT_LE(r.iterations, steps);
   // Contracted vertices lie near the axis (x = z = 0), within a tenth of the radius.
   double off_axis = 0;
   for (int v = 0; v < c.num_vertices(); ++v) off_axis = std::max(off_axis, std::hypot(r.V(v, 0), r.V(v, 2)));

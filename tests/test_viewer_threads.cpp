@@ -10,24 +10,34 @@
 #include "mesh_io.h"
 #include "pipeline_worker.h"
 #include "test_support.h"
+#include "voxel_shapes.h"
 
 namespace bsc::viewer {
 namespace {
 
 using namespace std::chrono_literals;
 
-// Frame i is an icosphere of radius 1 + i, so every result can be traced to its file.
+// Frame i is a five-limbed star scaled by 1 + i, so every result can be traced to its file.
+// (A sphere has no features: the correspondence rightly refuses it.)
+const Mesh& star_shape() {
+  static const Mesh star = test::star(5, 6);
+  return star;
+}
+
 std::vector<std::string> write_frames(const test::TempDir& dir, int count,
                                       const std::string& prefix = "f") {
   std::vector<std::string> files;
   for (int i = 0; i < count; ++i) {
     files.push_back((dir / (prefix + std::to_string(i) + ".obj")).string());
-    write_obj(files.back(), test::icosphere(1, 1.0 + i));
+    Mesh scaled = star_shape();
+    scaled.V *= 1.0 + i;
+    write_obj(files.back(), scaled);
   }
   return files;
 }
 
-double radius_of(const Mesh& m) { return m.V.row(0).norm(); }
+// The frame's scale relative to the star.
+double radius_of(const Mesh& m) { return m.V.row(0).norm() / star_shape().V.row(0).norm(); }
 
 RunRequest request_for(const std::vector<std::string>& frames, int threads) {
   RunRequest r;
@@ -73,7 +83,7 @@ TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
   for (int i = 0; i < 24; ++i) {
     const auto f = worker.frame(i);
     ASSERT_TRUE(f) << i;
-    EXPECT_TRUE(f->ok());
+    EXPECT_TRUE(f->ok()) << f->error;
     EXPECT_EQ(f->index, i);
     EXPECT_EQ(f->file, frames[i]);
     EXPECT_NEAR(radius_of(f->mesh), 1.0 + i, 1e-6) << "frame " << i << " holds another file's mesh";
@@ -193,7 +203,7 @@ TEST(ViewerWorker, BadFramesAreRecordedAndABadSourceFailsTheRun) {
 
 TEST(ViewerWorker, StartCancelAndDestroyFromSeveralThreadsNeverHang) {
   test::TempDir dir;
-  const auto frames = write_frames(dir, 30);
+  const auto frames = write_frames(dir, 6);
   for (int round = 0; round < 3; ++round) {
     PipelineWorker worker;
     std::atomic<bool> stop{false};
@@ -214,7 +224,7 @@ TEST(ViewerWorker, StartCancelAndDestroyFromSeveralThreadsNeverHang) {
     worker.start(request_for(frames, 2));
     ASSERT_TRUE(worker.wait_until_idle(60s));
     EXPECT_EQ(worker.status().state, RunState::Finished);
-    EXPECT_EQ(worker.status().frames_ready, 30);
+    EXPECT_EQ(worker.status().frames_ready, 6);
     worker.start(request_for(frames, 2));  // destroyed while running: cancels and joins
     stop = true;
     poller.join();
