@@ -69,7 +69,7 @@ for target in "${targets[@]}"; do
   echo "== $target: ${seconds}s"
   # -rss_limit_mb: the readers must stay within memory on any input; -timeout: none may
   # take more than 10 s on one input.
-  if (cd "$findings" && "$build/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if (cd "$findings" && "$build/tests/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
         -max_len="$max_len" -print_final_stats=1 "$corpus" >"fuzz.log" 2>&1); then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
     summary+=("$target: $runs executions, 0 crashes")
