@@ -272,6 +272,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       shortlist.push_back(i);
   int chosen = shortlist[0];
   double chosen_cost = 0, rival_cost = 0;
+  std::vector<std::vector<int>> quick_maps(candidates.size());  // nearest maps of the tried hypotheses
   if (source.graph && shortlist.size() > 1) {
     std::vector<double> cost(shortlist.size());
     RegistrationOptions quick = options.registration;
@@ -285,7 +286,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       const Eigen::MatrixXd Et = concat(columns(target.base_distances, h.t_cols),
                                         orientation_features(target.mesh, target_gradients, h.t_cols, h.pairs),
                                         options.orientation_weight);
-      const auto quick_map = nearest_assignment(Es, Et);
+      const auto& quick_map = quick_maps[shortlist[k]] = nearest_assignment(Es, Et);
       Vertices prior(quick_map.size(), 3);
       for (size_t i = 0; i < quick_map.size(); ++i) prior.row(i) = target.mesh.V.row(quick_map[i]);
       const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior,
@@ -314,22 +315,30 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     result.base_pairs.emplace_back(source.base.vertices[c.s_cols[k]], target.base.vertices[c.t_cols[k]]);
   result.timings_ms["symmetry"] = ms_since(t);
 
-  // First dense map: distances to the matched base points plus orientation features.
+  // First dense map: distances to the matched base points plus orientation features, as
+  // a min-cost flow (the paper's map). When the registration follows, its prior need not
+  // be bijective: the chosen hypothesis's nearest map (already made when it was tried) does.
   t = Clock::now();
-  const Eigen::MatrixXd Ds = columns(source.base_distances, c.s_cols);
-  const Eigen::MatrixXd Dt = columns(target.base_distances, c.t_cols);
-  const Eigen::MatrixXd Os = orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
-  const Eigen::MatrixXd Ot = orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
+  const bool refine = options.register_surfaces && source.graph;
+  const Eigen::MatrixXd Es = concat(columns(source.base_distances, c.s_cols),
+                                    orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs),
+                                    options.orientation_weight);
+  const Eigen::MatrixXd Et = concat(columns(target.base_distances, c.t_cols),
+                                    orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs),
+                                    options.orientation_weight);
   AssignmentStats stats;
-  result.map = min_cost_assignment(concat(Ds, Os, options.orientation_weight),
-                                   concat(Dt, Ot, options.orientation_weight), options.assignment, &stats);
-  result.embedding_residual = stats.mean_cost;
+  if (refine && !options.flow_prior) {
+    result.map = quick_maps[chosen].empty() ? nearest_assignment(Es, Et) : std::move(quick_maps[chosen]);
+  } else {
+    result.map = min_cost_assignment(Es, Et, options.assignment, &stats);
+    result.embedding_residual = stats.mean_cost;
+  }
   result.timings_ms["assignment"] = ms_since(t);
   check(cancel);
 
   // Refinement: deform the source onto the target from this map, then read the final
   // map off the aligned surfaces (positions and normals), again as a min-cost flow.
-  if (options.register_surfaces && source.graph) {
+  if (refine) {
     t = Clock::now();
     const int n = source.mesh.num_vertices();
     Vertices prior(n, 3);

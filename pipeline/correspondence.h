@@ -39,6 +39,10 @@ struct CorrespondenceOptions {
   double shortlist_residual_ratio = 3.0;
   int shortlist = 4;
   int hypothesis_iterations = 15;
+  // Start the registration from a min-cost-flow map of the embedding instead of the
+  // chosen hypothesis's nearest map (measured on 11 crane frames: mean error 0.0183 vs
+  // 0.0185 without it, for 0.2 s more per frame).
+  bool flow_prior = false;
   int hypothesis_stride = 4;       // every 4th vertex takes part in the hypothesis registrations
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
