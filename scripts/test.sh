@@ -5,7 +5,8 @@
 #   2. debug-asan build (AddressSanitizer + UndefinedBehaviorSanitizer) + every test not
 #      labelled "slow"
 #   3. tsan build of the tests labelled "threads" + those tests under ThreadSanitizer
-#   4. the fuzzers, BSC_FUZZ_SECONDS (default 60) each (scripts/fuzz.sh)
+#   4. the fuzzers, BSC_FUZZ_SECONDS (default 15) each (scripts/fuzz.sh): a bounded run that
+#      keeps CI under 30 minutes; longer runs: scripts/fuzz.sh 600
 # For local use: BSC_TEST_SANITIZERS=0 skips phases 2 and 3, BSC_TEST_FUZZ=0 skips phase 4
 # (CI runs them all). Each phase's time is printed at the end.
 set -euo pipefail
@@ -47,6 +48,6 @@ if [[ "${BSC_TEST_SANITIZERS:-1}" != 0 ]]; then
 fi
 
 if [[ "${BSC_TEST_FUZZ:-1}" != 0 ]]; then
-  ./scripts/fuzz.sh "${BSC_FUZZ_SECONDS:-60}"
+  ./scripts/fuzz.sh "${BSC_FUZZ_SECONDS:-15}"
   end_phase "fuzz"
 fi
