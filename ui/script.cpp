@@ -18,7 +18,7 @@ const std::map<std::string, std::pair<int, int>>& grammar() {
       {"play", {0, 0}},         {"pause", {0, 0}},      {"mode", {1, 1}},
       {"color", {1, 1}},        {"select", {1, 1}},     {"expect-frame", {1, 1}},
       {"expect-state", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}},
-      {"open", {1, 1000}}};
+      {"open", {1, 1000}},      {"export", {1, 1}}};
   return g;
 }
 
@@ -105,6 +105,25 @@ ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
                   << " ms after the last cancel" << std::endl;
       else
         std::cout << "script: " << status.frames_ready << " frames ready" << std::endl;
+    } else if (c.name == "export") {
+      if (!waiting_) {
+        if (!viewer.export_rig(arg)) {
+          std::cout << "script: export not started: " << viewer.exporter().status() << std::endl;
+          return Step::Failed;
+        }
+        waiting_ = true;
+        wait_start_ = Clock::now();
+      }
+      if (viewer.exporter().busy()) {
+        if (Clock::now() - wait_start_ > kWaitLimit) {
+          std::cout << "script: export timed out" << std::endl;
+          return Step::Failed;
+        }
+        return Step::Continue;
+      }
+      waiting_ = false;
+      std::cout << "script: " << viewer.exporter().status() << std::endl;
+      if (!viewer.exporter().succeeded()) return Step::Failed;
     } else if (c.name == "wait") {
       ++next_;
       frames_left_ = std::stoi(arg);

@@ -14,6 +14,7 @@
 //   expect-frame I     fail unless frame I is the one drawn
 //   expect-state S     fail unless the pipeline is S (finished, cancelled, failed, idle)
 //   screenshot PATH    write the next rendered frame as PNG
+//   export PATH        export the ready frames as a rigged glTF; waits for it, fails if it fails
 //   quit               exit 0 (also at the end of the script)
 #include <chrono>
 #include <optional>
@@ -47,7 +48,7 @@ class ScriptRunner {
   std::vector<ScriptCommand> commands_;
   size_t next_ = 0;
   int frames_left_ = 0;   // of the current `wait`
-  bool waiting_ = false;  // inside wait-ready / wait-idle
+  bool waiting_ = false;  // inside wait-ready / wait-idle / export
   Clock::time_point wait_start_;
   Clock::time_point cancel_time_;
   std::optional<std::string> screenshot_;

@@ -11,6 +11,7 @@
 #include "camera.h"
 #include "pipeline_worker.h"
 #include "renderer.h"
+#include "rig_exporter.h"
 #include "synthetic_rig.h"
 
 namespace bsc::viewer {
@@ -67,6 +68,9 @@ class Viewer {
   void open_paths(const std::vector<std::string>& paths);  // dropped files / folders
   void frame_camera(const glm::ivec2& viewport);
   int pick_joint(const glm::vec2& pixel, const glm::ivec2& viewport) const;
+  // Exports the frames ready now as a rigged glTF in the background (false: not started).
+  bool export_rig(const std::string& path);
+  const RigExporter& exporter() const { return exporter_; }
 
   PipelineWorker& worker() { return worker_; }
   const RunRequest& request() const { return request_; }
@@ -137,6 +141,9 @@ class Viewer {
   float covered_left_ = 0.0f, covered_right_ = 0.0f, covered_bottom_ = 0.0f;
   std::vector<engine::ScreenRect> panel_backgrounds_;  // drawn by the engine under ImGui
   int selected_joint_ = -1;
+  RigExporter exporter_;
+  std::string export_path_ = "out/viewer/rig.glb";
+  bool export_refine_ = true;
   std::string message_;  // last problem shown in the Load panel
 
   // Panel state.

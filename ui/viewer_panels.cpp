@@ -306,13 +306,35 @@ void Viewer::draw_view_panel() {
   }
 }
 
+bool Viewer::export_rig(const std::string& path) {
+  JobOptions options = request_.job;
+  options.refine_rig = export_refine_;
+  return exporter_.start(worker_.source(), worker_.frames(), options, path);
+}
+
 void Viewer::draw_export_panel() {
-  // Enabled once the pipeline has a glTF exporter to call.
-  ImGui::BeginDisabled(true);
-  ImGui::Button("Export rigged glTF...");
+  const auto frames = worker_.frames();
+  const int ready = static_cast<int>(std::count_if(frames.begin(), frames.end(),
+                                                   [](const auto& f) { return f && f->ok(); }));
+  const bool has_rig = source_ && source_->skeleton.size() > 0;
+  ImGui::PushItemWidth(-70.0f);
+  ImGui::InputText("file", &export_path_);
+  help_marker(".glb (one file) or .gltf (+ .bin beside it).");
+  ImGui::InputDouble("fps", &request_.job.fps, 0, 0, "%.1f");
+  request_.job.fps = std::clamp(request_.job.fps, 1.0, 1000.0);
+  ImGui::PopItemWidth();
+  ImGui::Checkbox("refine against every frame", &export_refine_);
+  help_marker("Fit weights and transforms so that skinning the source reproduces the frames (slower).");
+  ImGui::BeginDisabled(!has_rig || ready == 0 || exporter_.busy());
+  const std::string label = "Export rigged glTF (" + std::to_string(ready) + " frames)";
+  if (ImGui::Button(label.c_str())) export_rig(export_path_);
   ImGui::EndDisabled();
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
-    ImGui::SetTooltip("The pipeline has no glTF exporter yet; this button calls it once it lands.");
+  if (exporter_.busy()) {
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel export")) exporter_.cancel();
+  }
+  const std::string status = exporter_.status();
+  if (!status.empty()) ImGui::TextWrapped("%s", status.c_str());
 }
 
 void Viewer::draw_stats_panel() {
