@@ -18,7 +18,7 @@ const std::map<std::string, std::pair<int, int>>& grammar() {
       {"play", {0, 0}},         {"pause", {0, 0}},      {"mode", {1, 1}},
       {"color", {1, 1}},        {"select", {1, 1}},     {"expect-frame", {1, 1}},
       {"expect-state", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}},
-      {"open", {1, 1000}},      {"export", {1, 1}}};
+      {"open", {1, 1000}},      {"export", {1, 1}},     {"frame", {0, 0}}};
   return g;
 }
 
@@ -154,6 +154,8 @@ ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
       viewer.settings().mode = parse_display_mode(arg);
     } else if (c.name == "color") {
       viewer.settings().color = arg == "plain" ? ColorMode::Plain : ColorMode::Correspondence;
+    } else if (c.name == "frame") {
+      viewer.reframe();
     } else if (c.name == "select") {
       viewer.select_joint(std::stoi(arg));
     } else if (c.name == "expect-frame") {

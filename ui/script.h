@@ -10,7 +10,7 @@
 //   scrub I            show frame I          play | pause
 //   mode M             target | skinned | side | overlay
 //   color C            plain | correspondence
-//   select J           select joint J
+//   select J           select joint J        frame    frame the scene again (key F)
 //   expect-frame I     fail unless frame I is the one drawn
 //   expect-state S     fail unless the pipeline is S (finished, cancelled, failed, idle)
 //   screenshot PATH    write the next rendered frame as PNG

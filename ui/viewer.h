@@ -67,6 +67,7 @@ class Viewer {
   void set_frame(int frame);
   void open_paths(const std::vector<std::string>& paths);  // dropped files / folders
   void frame_camera(const glm::ivec2& viewport);
+  void reframe() { framed_ = false; }  // frame the scene again on the next render (key F)
   int pick_joint(const glm::vec2& pixel, const glm::ivec2& viewport) const;
   // Exports the frames ready now as a rigged glTF in the background (false: not started).
   bool export_rig(const std::string& path);
