@@ -97,12 +97,21 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
                                      const RegistrationOptions& options, const CancelToken* cancel) {
   const int n = source.num_vertices(), N = static_cast<int>(graph.nodes.size());
   const auto source_normals = vertex_normals(source.V, source.F);
+  // The nodes move rigidly, so they cannot follow a change of scale: bring the source to
+  // the target's size first (same area, about its centroid). Frames of one person need
+  // no change; a mesh in other units does.
+  Vertices V0 = source.V;
+  const double source_sqrt_area = std::sqrt(surface_area(source.V, source.F));
+  if (source_sqrt_area > 0 && std::abs(sqrt_area / source_sqrt_area - 1.0) > 1e-3) {
+    const Eigen::RowVector3d centroid = source.V.colwise().mean();
+    V0 = ((source.V.rowwise() - centroid) * (sqrt_area / source_sqrt_area)).rowwise() + centroid;
+  }
   const auto target_normals = vertex_normals(target.V, target.F);
   const KdTree target_tree(target.V);
   std::vector<Eigen::Matrix3d> R(N, Eigen::Matrix3d::Identity());
   std::vector<Eigen::Vector3d> t(N, Eigen::Vector3d::Zero());  // node k moves g_k to g_k + t_k
   std::vector<Eigen::Vector3d> g(N);
-  for (int k = 0; k < N; ++k) g[k] = source.V.row(graph.nodes[k]).transpose();
+  for (int k = 0; k < N; ++k) g[k] = V0.row(graph.nodes[k]).transpose();
 
   // Vertices that take part in the pairs and fits (every stride-th); all are deformed at the end.
   std::vector<int> active;
@@ -114,7 +123,7 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   auto deform_vertex = [&](int i) {
     {
       Eigen::Vector3d p = Eigen::Vector3d::Zero(), nrm = Eigen::Vector3d::Zero();
-      const Eigen::Vector3d v = source.V.row(i).transpose();
+      const Eigen::Vector3d v = V0.row(i).transpose();
       for (int s = 0; s < 4; ++s) {
         const int k = graph.vertex_nodes(i, s);
         if (k < 0) continue;
@@ -138,7 +147,7 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   auto fit = [&](const std::vector<std::pair<const Vertices*, const Eigen::VectorXd*>>& sets) {
     std::vector<NodeFit> fits(N);
     for (int i : active) {
-      const Eigen::Vector3d v = source.V.row(i).transpose();
+      const Eigen::Vector3d v = V0.row(i).transpose();
       for (int s = 0; s < 4; ++s) {
         const int k = graph.vertex_nodes(i, s);
         if (k < 0) continue;

@@ -1,0 +1,149 @@
+// BSC dense correspondence end to end: the identity on a mesh against itself, against a
+// rigidly moved, scaled and renumbered copy, a mirror image that must not get the swapped
+// map, another pose, and a target with another triangulation. Runs on the bundled
+// CesiumMan frames (assets/), and on the crane when ../shared is present.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <numeric>
+#include <random>
+
+#include "correspondence.h"
+#include "correspondence_eval.h"
+#include "geodesics.h"
+#include "remesh.h"
+#include "test_support.h"
+#include "validation.h"
+
+namespace bsc {
+namespace {
+
+Mesh bundled_frame(int k) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%03d.obj", k);
+  return load_mesh(test::source_dir() / "assets" / "cesiumman" / "frames" / name).mesh;
+}
+
+CorrespondenceResult run(const Mesh& source, const Mesh& target) {
+  const CorrespondenceOptions options;
+  const ShapeFeatures s = shape_features(source, options, true);
+  const ShapeFeatures t = shape_features(target, options, false);
+  return correspond(s, t, options);
+}
+
+MapError error_of(const Mesh& target, const std::vector<int>& map, const std::vector<int>& truth) {
+  const FastMarching geodesics(target.V, target.F);
+  const double sqrt_area = std::sqrt(surface_area(target.V, target.F));
+  return geodesic_map_error(geodesics, sqrt_area, map, truth);
+}
+
+std::vector<int> identity(int n) {
+  std::vector<int> v(n);
+  std::iota(v.begin(), v.end(), 0);
+  return v;
+}
+
+void expect_dense(const CorrespondenceResult& r, const Mesh& source, const Mesh& target) {
+  ASSERT_EQ(static_cast<int>(r.map.size()), source.num_vertices());
+  for (int t : r.map) ASSERT_TRUE(t >= 0 && t < target.num_vertices());
+}
+
+TEST(Correspondence, AMeshAgainstItselfGivesTheIdentity) {
+  const Mesh m = bundled_frame(0);
+  const auto r = run(m, m);
+  expect_dense(r, m, m);
+  const MapError e = error_of(m, r.map, identity(m.num_vertices()));
+  EXPECT_LT(e.mean, 1e-3);
+  int exact = 0;
+  for (int i = 0; i < m.num_vertices(); ++i) exact += r.map[i] == i;
+  EXPECT_GT(exact, 0.99 * m.num_vertices());
+}
+
+TEST(Correspondence, RigidlyMovedScaledAndRenumberedCopyMapsBack) {
+  const Mesh m = bundled_frame(5);
+  // New position of every vertex: rotated, scaled by 2.3, moved, and in a shuffled order.
+  std::vector<int> order = identity(m.num_vertices());
+  std::mt19937 rng(7);
+  std::shuffle(order.begin(), order.end(), rng);  // order[new] = old
+  std::vector<int> new_index(m.num_vertices());
+  for (int k = 0; k < m.num_vertices(); ++k) new_index[order[k]] = k;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  Mesh moved;
+  moved.V.resize(m.V.rows(), 3);
+  for (int k = 0; k < m.num_vertices(); ++k)
+    moved.V.row(k) = (2.3 * R * m.V.row(order[k]).transpose() + Eigen::Vector3d(4, -1, 7)).transpose();
+  moved.F = m.F;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) moved.F(f, c) = new_index[m.F(f, c)];
+  const auto r = run(m, moved);
+  expect_dense(r, m, moved);
+  const MapError e = error_of(moved, r.map, new_index);
+  EXPECT_LT(e.mean, 0.005);
+  EXPECT_FALSE(e.failed);
+}
+
+// A mirror image is intrinsically the same shape: the identity (vertex i to its own
+// reflection) is the intrinsically perfect map and it swaps left and right. The method
+// must take the person's left side to the mirror person's left side instead.
+TEST(Correspondence, AMirrorImageDoesNotGetTheSwappedMap) {
+  const Mesh source = bundled_frame(0);
+  const Mesh pose = bundled_frame(12);
+  Mesh mirror = pose;
+  mirror.V.col(0) *= -1.0;
+  mirror.F.col(1).swap(mirror.F.col(2));  // keep the faces outward
+  const auto straight = run(source, pose);
+  const MapError straight_error = error_of(pose, straight.map, identity(pose.num_vertices()));
+  ASSERT_LT(straight_error.mean, 0.05) << "the unmirrored pose must map well first";
+  const auto r = run(source, mirror);
+  expect_dense(r, source, mirror);
+  // Against the swapped map (the identity into the mirror): far from it, as a whole.
+  const MapError against_swapped = error_of(mirror, r.map, identity(mirror.num_vertices()));
+  EXPECT_GT(against_swapped.mean, 0.10) << "the map follows the mirror (left and right swapped)";
+  EXPECT_TRUE(against_swapped.failed);
+}
+
+TEST(Correspondence, AnotherPoseOfTheBundledWalk) {
+  const Mesh source = bundled_frame(0), target = bundled_frame(17);
+  const auto r = run(source, target);
+  expect_dense(r, source, target);
+  const MapError e = error_of(target, r.map, identity(target.num_vertices()));
+  EXPECT_FALSE(e.failed);
+  EXPECT_LT(e.mean, 0.05);
+  EXPECT_GT(e.under_010, 0.9);
+}
+
+// The method must not depend on shared connectivity: a decimated target (another
+// triangulation, another vertex count). Truth: the decimated vertex each original
+// vertex collapsed into. Bounds for one pair: half the failed-frame error, and nine
+// vertices in ten within 0.10 (the sequences' mean is measured by bsc eval-correspond).
+void expect_retriangulated_target_maps(const Mesh& source, const Mesh& pose, int target_vertices) {
+  const Decimation coarse = decimate(pose, target_vertices);
+  ASSERT_LT(coarse.mesh.num_vertices(), pose.num_vertices());
+  const auto r = run(source, coarse.mesh);
+  expect_dense(r, source, coarse.mesh);
+  const MapError e = error_of(coarse.mesh, r.map, coarse.nearest);
+  std::cout << "[ info ] decimated target (" << coarse.mesh.num_vertices() << " vertices): mean error " << e.mean
+            << ", under 0.10: " << e.under_010 << "\n";
+  EXPECT_FALSE(e.failed);
+  EXPECT_LT(e.mean, 0.05);
+  EXPECT_GT(e.under_010, 0.9);
+}
+
+TEST(Correspondence, ADecimatedTargetOfTheBundledWalk) {
+  expect_retriangulated_target_maps(bundled_frame(0), bundled_frame(9), 1800);
+}
+
+TEST(Correspondence, CranePoseAndItsDecimatedCopy) {
+  BSC_REQUIRE_SHARED(source_file, "vlasic-crane/mesh_0000.obj");
+  BSC_REQUIRE_SHARED(target_file, "vlasic-crane/mesh_0100.obj");
+  const Mesh source = load_mesh(source_file).mesh, target = load_mesh(target_file).mesh;
+  const auto r = run(source, target);
+  const MapError e = error_of(target, r.map, identity(target.num_vertices()));
+  EXPECT_FALSE(e.failed);
+  EXPECT_LT(e.mean, 0.05);
+  EXPECT_GT(e.under_010, 0.9);
+  expect_retriangulated_target_maps(source, target, 5000);
+}
+
+}  // namespace
+}  // namespace bsc
