@@ -63,7 +63,7 @@ HeatGeodesicSolver::Impl::Impl(const Vertices& V, const Faces& faces,
     const double y2 = std::sqrt(std::max(0.0, l1 * l1 - x2 * x2));
     const Eigen::Vector2d p[3] = {{0, 0}, {l2, 0}, {x2, y2}};
     const double a = 0.5 * l2 * y2;
-    area[f] = a;
+    area[f] = ops->faces.rows() > 0 && ops->face_weights.size() == m ? ops->face_weights[f] * a : a;
     for (int k = 0; k < 3; ++k) {
       // grad phi_k = rot90(p_{k+2} - p_{k+1}) / (2A): towards corner k, length 1 / height.
       const Eigen::Vector2d e = p[(k + 2) % 3] - p[(k + 1) % 3];

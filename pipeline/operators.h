@@ -28,6 +28,10 @@ struct MeshOperators {
   // Empty when built from a given L and mass.
   Faces faces;
   EdgeLengths lengths;
+  // Per-face weight of `faces` in L and M (empty: every face 1). A point cloud's operators
+  // (point_cloud_operators.h) sum a triangle soup whose triangles count by the share of
+  // their corners that see them; the heat method weighs its divergence the same way.
+  Eigen::VectorXd face_weights;
   SparseMatrix L;        // positive semi-definite cotangent Laplacian (laplacian.h)
   Eigen::VectorXd mass;  // lumped mass (diagonal of M)
   double area = 0;       // sum of mass

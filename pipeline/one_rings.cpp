@@ -1,0 +1,162 @@
+#include "one_rings.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "delaunay_2d.h"
+#include "topology.h"
+
+namespace bsc {
+
+std::vector<int> one_ring(const PointCloud& cloud, int i, bool* closed) {
+  if (closed) *closed = false;
+  const int k = cloud.knn.k;
+  const Eigen::Vector3d n = cloud.normals.row(i).transpose();
+  if (k < 2 || !(n.squaredNorm() > 0)) return {};
+  Eigen::Vector3d u, v;
+  tangent_frame(n, u, v);
+  const Eigen::Vector3d c = cloud.P.row(i).transpose();
+  const int* nb = cloud.knn.of(i);
+  const double reach2 = (cloud.P.row(nb[k - 1]).transpose() - c).squaredNorm();
+  Points2 Q(k + 1, 2);
+  std::vector<int> global(k + 1, i);
+  Q.row(0).setZero();
+  int m = 1;
+  for (int a = 0; a < k; ++a) {
+    const int j = nb[a];
+    const Eigen::Vector3d d = cloud.P.row(j).transpose() - c;
+    if (d.squaredNorm() <= 1e-20 * reach2) continue;  // a duplicate of the centre
+    const Eigen::Vector3d nj = cloud.normals.row(j).transpose();
+    if (nj.squaredNorm() > 0 && nj.dot(n) < cloud.options.ring_min_normal_dot) continue;
+    Q.row(m) << d.dot(u), d.dot(v);
+    global[m++] = j;
+  }
+  if (m < 3) return {};
+  const Faces F = delaunay_triangulation_2d(Q.topRows(m));
+  // The centre's fan: next[a] = b for each triangle (centre, a, b).
+  std::vector<int> next(m, -1), prev(m, -1);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int r = 0; r < 3; ++r)
+      if (F(f, r) == 0) {
+        const int a = F(f, (r + 1) % 3), b = F(f, (r + 2) % 3);
+        next[a] = b;
+        prev[b] = a;
+      }
+  // Walk the fan: from a neighbour without a predecessor (open), else from any (closed).
+  // Rounding can, rarely, split an open fan in two: keep the longer chain.
+  std::vector<int> best;
+  bool best_closed = false;
+  std::vector<char> seen(m, 0);
+  auto walk = [&](int start) {
+    std::vector<int> chain;
+    int a = start;
+    bool round = false;
+    while (a >= 0 && !seen[a]) {
+      seen[a] = 1;
+      chain.push_back(a);
+      a = next[a];
+      if (a == start) round = true;
+    }
+    if (chain.size() > best.size()) best = std::move(chain), best_closed = round;
+  };
+  for (int a = 1; a < m; ++a)
+    if (next[a] >= 0 && prev[a] < 0) walk(a);
+  for (int a = 1; a < m; ++a)
+    if (next[a] >= 0 && !seen[a]) walk(a);
+  std::vector<int> ring(best.size());
+  for (size_t r = 0; r < best.size(); ++r) ring[r] = global[best[r]];
+  if (closed) *closed = best_closed;
+  return ring;
+}
+
+OneRings one_rings(const PointCloud& cloud) {
+  const int n = cloud.num_points();
+  std::vector<std::vector<int>> rings(n);
+  OneRings out;
+  out.closed.assign(n, 0);
+  for (int i = 0; i < n; ++i) {
+    bool closed = false;
+    rings[i] = one_ring(cloud, i, &closed);
+    out.closed[i] = closed;
+  }
+  out.offsets.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) out.offsets[i + 1] = out.offsets[i] + static_cast<int>(rings[i].size());
+  out.neighbors.reserve(out.offsets[n]);
+  for (const auto& r : rings) out.neighbors.insert(out.neighbors.end(), r.begin(), r.end());
+  return out;
+}
+
+RingTriangles ring_triangles(const OneRings& rings) {
+  // Key: sorted corners; value: stars holding it, and how many see it as the even
+  // permutation of the sorted order.
+  struct Seen {
+    int stars = 0, even = 0;
+  };
+  std::map<std::array<int, 3>, Seen> seen;
+  for (int i = 0; i < rings.num_points(); ++i) {
+    const int s = rings.size(i);
+    const int* r = rings.ring(i);
+    const int fans = rings.closed[i] ? s : s - 1;
+    for (int a = 0; a < fans; ++a) {
+      const std::array<int, 3> t = {i, r[a], r[(a + 1) % s]};
+      std::array<int, 3> key = t;
+      std::sort(key.begin(), key.end());
+      if (key[0] == key[1] || key[1] == key[2]) continue;
+      // (i, x, y) is an even permutation of the sorted triple iff it is one of its rotations.
+      const bool even = (t[0] == key[0] && t[1] == key[1]) || (t[0] == key[1] && t[1] == key[2]) ||
+                        (t[0] == key[2] && t[1] == key[0]);
+      auto& e = seen[key];
+      ++e.stars;
+      e.even += even;
+    }
+  }
+  RingTriangles out;
+  out.faces.resize(seen.size(), 3);
+  out.multiplicity.reserve(seen.size());
+  out.agreeing.reserve(seen.size());
+  int f = 0;
+  for (const auto& [key, e] : seen) {
+    const bool even = 2 * e.even >= e.stars;
+    if (even)
+      out.faces.row(f) << key[0], key[1], key[2];
+    else
+      out.faces.row(f) << key[0], key[2], key[1];
+    out.multiplicity.push_back(e.stars);
+    out.agreeing.push_back(even ? e.even : e.stars - e.even);
+    ++f;
+  }
+  return out;
+}
+
+Faces ring_mesh(const RingTriangles& triangles) {
+  std::vector<int> keep;
+  for (int f = 0; f < triangles.num_faces(); ++f)
+    if (triangles.multiplicity[f] == 3 && triangles.agreeing[f] == 3) keep.push_back(f);
+  Faces F(keep.size(), 3);
+  for (size_t r = 0; r < keep.size(); ++r) F.row(r) = triangles.faces.row(keep[r]);
+  return F;
+}
+
+RingMeshStats ring_mesh_stats(int num_points, const Faces& F) {
+  RingMeshStats s;
+  s.faces = static_cast<int>(F.rows());
+  std::vector<char> covered(num_points, 0);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) covered[F(f, k)] = 1;
+  s.covered_points = static_cast<int>(std::count(covered.begin(), covered.end(), 1));
+  const auto edges = edge_uses(F);
+  for (const auto& e : edges) {
+    if (e.faces == 1) ++s.boundary_edges;
+    if (e.faces > 2) ++s.non_manifold_edges;
+    if (e.faces == 2 && e.forward != 1) ++s.misoriented_edges;
+  }
+  std::vector<int> label;
+  const int all = connected_components(num_points, F, label);
+  s.components = all - (num_points - s.covered_points);  // uncovered points are their own labels
+  s.euler_characteristic = s.covered_points - static_cast<int>(edges.size()) + s.faces;
+  return s;
+}
+
+}  // namespace bsc

@@ -1,0 +1,93 @@
+#include "point_set_features.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "geodesics.h"
+#include "point_cloud_operators.h"
+#include "sihks.h"
+#include "spectrum.h"
+
+namespace bsc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+void check(const CancelToken* cancel) {
+  if (cancel) cancel->throw_if_cancelled();
+}
+
+}  // namespace
+
+PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptions& options,
+                                    const PointCloudOptions& cloud_options, const CancelToken* cancel) {
+  PointSetFeatures out;
+  ShapeFeatures& f = out.shape;
+  auto t = Clock::now();
+  auto cloud = std::make_shared<PointCloud>(point_cloud(P, cloud_options));
+  auto rings = std::make_shared<OneRings>(one_rings(*cloud));
+  out.cloud = cloud;
+  out.rings = rings;
+  f.timings_ms["normals and rings"] = ms_since(t);
+  check(cancel);
+
+  t = Clock::now();
+  auto ops = std::make_shared<MeshOperators>(point_cloud_operators(*cloud, *rings));
+  f.operators = ops;
+  f.sqrt_area = std::sqrt(ops->area);
+  f.mesh.V = P;
+  f.mesh.F = ring_mesh(ring_triangles(*rings));
+  out.mesh_stats = ring_mesh_stats(cloud->num_points(), f.mesh.F);
+  out.gradient = std::make_shared<Eigen::SparseMatrix<double>>(point_cloud_gradient_operator(*cloud, *rings));
+  f.timings_ms["operators"] = ms_since(t);
+  check(cancel);
+
+  // From here on as shape_features does for a mesh.
+  t = Clock::now();
+  auto spectrum = std::make_shared<Spectrum>(laplace_spectrum(*ops, options.spectrum_size));
+  f.spectrum = spectrum;
+  f.timings_ms["spectrum"] = ms_since(t);
+  check(cancel);
+  t = Clock::now();
+  f.sihks = scale_invariant_hks(*spectrum);
+  f.base_summary = f.sihks.col(0);
+  f.timings_ms["sihks"] = ms_since(t);
+
+  t = Clock::now();
+  f.fast_marching = std::make_shared<FastMarching>(f.mesh.V, f.mesh.F);
+  f.heat = std::make_shared<HeatGeodesicSolver>(P, ops->faces, ops);
+  f.timings_ms["geodesic setup"] = ms_since(t);
+  check(cancel);
+
+  t = Clock::now();
+  const auto& bp = options.base_points;
+  f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area, bp.max_points,
+                                 bp.min_prominence);
+  const int m = static_cast<int>(f.base.vertices.size());
+  f.base_distances = f.heat->distances(f.base.vertices) / f.sqrt_area;
+  f.base.descriptors.resize(m, f.sihks.cols());
+  f.base.geodesics.resize(m, m);
+  for (int a = 0; a < m; ++a) {
+    f.base.descriptors.row(a) = f.sihks.row(f.base.vertices[a]);
+    for (int b = 0; b < m; ++b)
+      f.base.geodesics(a, b) = 0.5 * (f.base_distances(f.base.vertices[a], b) + f.base_distances(f.base.vertices[b], a));
+  }
+  f.base_symmetry = base_point_symmetry(f.base, options.symmetry_max_distortion);
+  f.timings_ms["base points"] = ms_since(t);
+  check(cancel);
+
+  if (options.spectral_refinement) {
+    std::vector<int> all(P.rows());
+    std::iota(all.begin(), all.end(), 0);
+    std::mt19937 rng(12345);
+    std::shuffle(all.begin(), all.end(), rng);
+    all.resize(std::min<size_t>(all.size(), options.target_samples));
+    f.samples = std::move(all);
+  }
+  return out;
+}
+
+}  // namespace bsc
