@@ -132,7 +132,7 @@ TEST(OneRings, MatchGlobalDelaunayOnAPlane) {
   const OneRings rings = one_rings(cloud);
   const auto expected = rings_of(n, delaunay_triangulation_2d(flat.leftCols(2)));
   const Eigen::Vector3d plane_normal = R.col(2);
-  int interior = 0, matched = 0;
+  int interior = 0, matched = 0, mismatched = 0, explained = 0;
   for (int i = 0; i < n; ++i) {
     const double x = flat(i, 0), y = flat(i, 1);
     if (std::min({x, y, 1 - x, 1 - y}) < 0.08) continue;
@@ -141,10 +141,22 @@ TEST(OneRings, MatchGlobalDelaunayOnAPlane) {
     std::vector<int> want = expected[i];
     // The ring turns counter-clockwise about the point's normal, whichever way it points.
     if (cloud.normals.row(i).dot(plane_normal.transpose()) < 0) std::reverse(want.begin(), want.end());
-    matched += same_cycle(ring_vector(rings, i), want);
+    const bool same = same_cycle(ring_vector(rings, i), want);
+    matched += same;
+    if (!same) {
+      // The only allowed reason: a Delaunay neighbour (the far end of a long, thin triangle)
+      // is not among the k nearest points, so the local triangulation cannot see it.
+      const int* nb = cloud.knn.of(i);
+      bool outside = false;
+      for (int j : want) outside = outside || std::find(nb, nb + cloud.knn.k, j) == nb + cloud.knn.k;
+      ++mismatched;
+      explained += outside;
+    }
   }
   ASSERT_GT(interior, 1300);
-  EXPECT_GE(matched, interior - interior / 200) << matched << " of " << interior << " rings match";
+  EXPECT_EQ(explained, mismatched) << "rings that differ although the k nearest hold every Delaunay neighbour";
+  // About 1 % of a uniform random sample has a Delaunay neighbour beyond its 24 nearest.
+  EXPECT_GE(matched, 0.985 * interior) << matched << " of " << interior << " rings match";
 }
 
 // Each consecutive pair of ring neighbours turns counter-clockwise about the normal.
