@@ -20,6 +20,7 @@ std::vector<int> one_ring(const PointCloud& cloud, int i, bool* closed) {
   const Eigen::Vector3d c = cloud.P.row(i).transpose();
   const int* nb = cloud.knn.of(i);
   const double reach2 = (cloud.P.row(nb[k - 1]).transpose() - c).squaredNorm();
+  const double max_slope = std::tan(cloud.options.ring_max_elevation * 3.14159265358979323846 / 180.0);
   Points2 Q(k + 1, 2);
   std::vector<int> global(k + 1, i);
   Q.row(0).setZero();
@@ -28,9 +29,9 @@ std::vector<int> one_ring(const PointCloud& cloud, int i, bool* closed) {
     const int j = nb[a];
     const Eigen::Vector3d d = cloud.P.row(j).transpose() - c;
     if (d.squaredNorm() <= 1e-20 * reach2) continue;  // a duplicate of the centre
-    const Eigen::Vector3d nj = cloud.normals.row(j).transpose();
-    if (nj.squaredNorm() > 0 && nj.dot(n) < cloud.options.ring_min_normal_dot) continue;
-    Q.row(m) << d.dot(u), d.dot(v);
+    const Eigen::Vector2d t(d.dot(u), d.dot(v));
+    if (std::abs(d.dot(n)) > max_slope * t.norm()) continue;  // the far side of a thin part
+    Q.row(m) = t.transpose();
     global[m++] = j;
   }
   if (m < 3) return {};

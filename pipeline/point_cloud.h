@@ -31,10 +31,13 @@ struct PointCloudOptions {
   int min_neighbors = 8;  // ... clamped to [min_neighbors, max_neighbors]
   int max_neighbors = 30;
   NormalOrientation orientation = NormalOrientation::SpanningTree;
-  // One-rings (one_rings.h) leave out neighbours whose normal makes a dot product below
-  // this with the centre's: on thin parts (fingers, a hand against a thigh) the k nearest
-  // points include the far sheet, which projects right onto the near one.
-  double ring_min_normal_dot = 0.0;
+  // One-rings (one_rings.h) leave out neighbours seen from the centre more than this far
+  // out of its tangent plane (degrees): on thin parts (fingers, a hand against a thigh) the
+  // k nearest points include the far sheet, which projects right onto the near one. A
+  // neighbour 45 degrees out of the plane at distance s lies on a circle of radius 0.7 s
+  // through the centre: curvature the sampling cannot resolve anyway. The test uses no
+  // normal orientation, so a misoriented normal costs nothing here.
+  double ring_max_elevation = 45.0;
 };
 
 // k for a set of n points (the point itself not counted).

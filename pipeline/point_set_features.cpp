@@ -57,7 +57,9 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
   f.timings_ms["sihks"] = ms_since(t);
 
   t = Clock::now();
-  f.fast_marching = std::make_shared<FastMarching>(f.mesh.V, f.mesh.F);
+  // Fast marching on the whole soup: the ring mesh has holes and may fall apart in pieces,
+  // across which the base points' suppression would not reach.
+  f.fast_marching = std::make_shared<FastMarching>(P, ops->faces);
   f.heat = std::make_shared<HeatGeodesicSolver>(P, ops->faces, ops);
   f.timings_ms["geodesic setup"] = ms_since(t);
   check(cancel);

@@ -5,12 +5,14 @@
 // - operators: the point-cloud Laplacian and mass (point_cloud_operators.h), so the
 //   spectrum, SIHKS, base points and the heat method run unchanged;
 // - heat: the heat method on those operators (distances to the base points);
-// - fast_marching and mesh.F: the mesh reconstructed from the one-rings (one_rings.h:
-//   triangles all three corners' fans agree on), used for the base points' non-maximum
-//   suppression and by the parts of correspond() that still read target.mesh.F (face
-//   gradients for the orientation features, vertex normals for the registration and the
-//   final assignment). Points the reconstruction misses get no gradient and no normal there;
-//   `normals` and `gradient` below are the face-free replacements (see docs/point-set-targets.md).
+// - fast_marching: on the whole triangle soup of the rings (ops->faces), for the base
+//   points' non-maximum suppression (the ring mesh has holes; distances must reach across);
+// - mesh.F: the mesh reconstructed from the one-rings (one_rings.h: triangles all three
+//   corners' fans agree on), read by the parts of correspond() that still use
+//   target.mesh.F (face gradients for the orientation features, vertex normals for the
+//   registration and the final assignment). Points it misses get no gradient and no normal
+//   there; `cloud->normals` and `gradient` below are the face-free replacements (see
+//   docs/point-set-targets.md).
 #include <memory>
 
 #include "correspondence.h"
