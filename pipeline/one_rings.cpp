@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
+
+#include <Eigen/Geometry>
 
 #include "delaunay_2d.h"
 #include "topology.h"
@@ -131,12 +134,53 @@ RingTriangles ring_triangles(const OneRings& rings) {
   return out;
 }
 
-Faces ring_mesh(const RingTriangles& triangles) {
-  std::vector<int> keep;
-  for (int f = 0; f < triangles.num_faces(); ++f)
-    if (triangles.multiplicity[f] == 3 && triangles.agreeing[f] == 3) keep.push_back(f);
-  Faces F(keep.size(), 3);
-  for (size_t r = 0; r < keep.size(); ++r) F.row(r) = triangles.faces.row(keep[r]);
+Faces ring_mesh(const RingTriangles& triangles, const Vertices& P, bool complete) {
+  std::vector<std::array<int, 3>> kept;
+  std::set<std::pair<int, int>> used;  // directed edges of kept faces
+  auto fits = [&](int a, int b, int c) {
+    return !used.count({a, b}) && !used.count({b, c}) && !used.count({c, a});
+  };
+  auto keep = [&](int a, int b, int c) {
+    kept.push_back({a, b, c});
+    used.insert({a, b});
+    used.insert({b, c});
+    used.insert({c, a});
+  };
+  std::vector<int> rest;
+  for (int f = 0; f < triangles.num_faces(); ++f) {
+    const int a = triangles.faces(f, 0), b = triangles.faces(f, 1), c = triangles.faces(f, 2);
+    if (triangles.multiplicity[f] == 3 && triangles.agreeing[f] == 3 && fits(a, b, c))
+      keep(a, b, c);
+    else
+      rest.push_back(f);
+  }
+  if (complete) {
+    // Smallest angle's sine, as a shape measure: 2 area / (product of the two longer sides).
+    auto quality = [&](int f) {
+      const Eigen::Vector3d a = P.row(triangles.faces(f, 0)), b = P.row(triangles.faces(f, 1)),
+                            c = P.row(triangles.faces(f, 2));
+      double l[3] = {(b - c).norm(), (c - a).norm(), (a - b).norm()};
+      std::sort(l, l + 3);
+      const double twice_area = (b - a).cross(c - a).norm();
+      return l[1] * l[2] > 0 ? twice_area / (l[1] * l[2]) : 0.0;
+    };
+    std::vector<double> q(triangles.num_faces(), 0.0);
+    for (int f : rest) q[f] = quality(f);
+    std::stable_sort(rest.begin(), rest.end(), [&](int x, int y) {
+      if (triangles.multiplicity[x] != triangles.multiplicity[y])
+        return triangles.multiplicity[x] > triangles.multiplicity[y];
+      return q[x] > q[y];
+    });
+    for (int f : rest) {
+      const int a = triangles.faces(f, 0), b = triangles.faces(f, 1), c = triangles.faces(f, 2);
+      if (fits(a, b, c))
+        keep(a, b, c);
+      else if (triangles.agreeing[f] < triangles.multiplicity[f] && fits(a, c, b))
+        keep(a, c, b);  // the stars were split on its orientation: the other one fits
+    }
+  }
+  Faces F(kept.size(), 3);
+  for (size_t r = 0; r < kept.size(); ++r) F.row(r) << kept[r][0], kept[r][1], kept[r][2];
   return F;
 }
 

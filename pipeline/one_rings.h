@@ -45,10 +45,14 @@ struct RingTriangles {
 };
 RingTriangles ring_triangles(const OneRings& rings);
 
-// A triangle mesh on the points: the ring triangles held by all three corners' stars, with
-// one orientation in all three. Consistently oriented where the normals are; not
-// necessarily manifold nor complete (see ring_mesh_stats).
-Faces ring_mesh(const RingTriangles& triangles);
+// A triangle mesh on the points, consistently oriented where the normals are: first the
+// ring triangles held by all three corners' fans with one orientation in all three; then,
+// with `complete`, the remaining ones (held by more fans first, better shaped first) that
+// use no directed edge already used, so each edge ends with at most two faces crossing it
+// in opposite directions. That closes most holes left where neighbouring fans disagree
+// (a near-cocircular quad split both ways: the first diagonal taken excludes the other).
+// Not guaranteed manifold at vertices nor complete (see ring_mesh_stats).
+Faces ring_mesh(const RingTriangles& triangles, const Vertices& P, bool complete = true);
 
 struct RingMeshStats {
   int faces = 0;

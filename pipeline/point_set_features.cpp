@@ -39,7 +39,7 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
   f.operators = ops;
   f.sqrt_area = std::sqrt(ops->area);
   f.mesh.V = P;
-  f.mesh.F = ring_mesh(ring_triangles(*rings));
+  f.mesh.F = ring_mesh(ring_triangles(*rings), P);
   out.mesh_stats = ring_mesh_stats(cloud->num_points(), f.mesh.F);
   out.gradient = std::make_shared<Eigen::SparseMatrix<double>>(point_cloud_gradient_operator(*cloud, *rings));
   f.timings_ms["operators"] = ms_since(t);

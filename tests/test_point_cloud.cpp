@@ -216,7 +216,7 @@ TEST(RingMesh, IsAClosedOrientedSphereOnAnEvenSample) {
   int consistent = 0;
   for (int f = 0; f < soup.num_faces(); ++f) consistent += soup.multiplicity[f] == 3;
   EXPECT_GE(consistent, 0.95 * soup.num_faces());
-  const Faces F = ring_mesh(soup);
+  const Faces F = ring_mesh(soup, cloud.P);
   const RingMeshStats s = ring_mesh_stats(cloud.num_points(), F);
   EXPECT_EQ(s.covered_points, cloud.num_points());
   EXPECT_EQ(s.misoriented_edges, 0);
@@ -260,7 +260,7 @@ TEST(PointCloud, CranePointNormalsAgreeWithTheMesh) {
   EXPECT_GE(agree, 0.98 * cloud.num_points()) << agree << " of " << cloud.num_points();
 
   const OneRings rings = one_rings(cloud);
-  const Faces F = ring_mesh(ring_triangles(rings));
+  const Faces F = ring_mesh(ring_triangles(rings), cloud.P);
   const RingMeshStats s = ring_mesh_stats(cloud.num_points(), F);
   int closed = 0;
   for (char c : rings.closed) closed += c;

@@ -73,7 +73,7 @@ void add_points_command(CLI::App& app, CommandRun& run) {
       const PointCloud cloud = point_cloud(P, po);
       const OneRings rings = one_rings(cloud);
       const RingTriangles soup = ring_triangles(rings);
-      const Faces F = ring_mesh(soup);
+      const Faces F = ring_mesh(soup, cloud.P);
       const RingMeshStats s = ring_mesh_stats(cloud.num_points(), F);
       const int n = cloud.num_points();
       const int closed = static_cast<int>(std::accumulate(rings.closed.begin(), rings.closed.end(), 0));
