@@ -1,6 +1,7 @@
 #include "point_cloud_operators.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
 namespace bsc {
@@ -29,7 +30,8 @@ MeshOperators point_cloud_operators(const PointCloud& cloud, const OneRings& rin
   std::vector<double> positive;
   for (int i = 0; i < n; ++i)
     if (mass[i] > 0) positive.push_back(mass[i]);
-  if (positive.empty()) throw std::runtime_error("point_cloud_operators: no point has a one-ring");
+  if (positive.empty())
+    throw std::invalid_argument("no point has a one-ring: the points do not span a surface");
   std::nth_element(positive.begin(), positive.begin() + positive.size() / 2, positive.end());
   const double floor = 1e-3 * positive[positive.size() / 2];
   for (int i = 0; i < n; ++i)

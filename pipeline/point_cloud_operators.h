@@ -25,6 +25,7 @@
 
 namespace bsc {
 
+// Throws std::invalid_argument when no point has a one-ring (collinear or coincident points).
 MeshOperators point_cloud_operators(const PointCloud& cloud, const OneRings& rings,
                                     const OperatorOptions& options = {});
 // Normals, rings and operators from the points alone.

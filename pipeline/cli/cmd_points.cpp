@@ -41,22 +41,86 @@ Vertices load_points(const std::string& file, bool as_points) {
   return loaded.mesh.V;
 }
 
+struct PointsOptions {
+  std::string file, rings, mesh, normals, sihks;
+  bool as_points = false;
+  int eigenpairs = 100;
+  double size = PointCloudOptions{}.size;
+};
+
+int points_command(const PointsOptions& o) {
+  const Vertices P = load_points(o.file, o.as_points);
+  PointCloudOptions po;
+  po.size = o.size;
+  const PointCloud cloud = point_cloud(P, po);
+  const OneRings rings = one_rings(cloud);
+  const RingTriangles soup = ring_triangles(rings);
+  const Faces F = ring_mesh(soup, cloud.P);
+  const RingMeshStats s = ring_mesh_stats(cloud.num_points(), F);
+  const int n = cloud.num_points();
+  const int closed = static_cast<int>(std::accumulate(rings.closed.begin(), rings.closed.end(), 0));
+  std::cout << o.file << '\n'
+            << "  points             " << n << '\n'
+            << "  neighbours k       " << cloud.knn.k << '\n'
+            << "  outward normals    " << std::setprecision(4) << 100 * outward_fraction(cloud.P, cloud.normals)
+            << " % (away from the centroid)\n"
+            << "  closed rings       " << closed << " (" << 100.0 * closed / n << " %), mean size "
+            << static_cast<double>(rings.neighbors.size()) / n << '\n'
+            << "  ring triangles     " << soup.num_faces() << '\n'
+            << "  ring mesh          " << s.faces << " faces, " << s.covered_points << " points covered, "
+            << s.boundary_edges << " boundary edges, " << s.non_manifold_edges << " non-manifold, "
+            << s.misoriented_edges << " misoriented, " << s.components << " components, chi "
+            << s.euler_characteristic << '\n';
+  if (!o.rings.empty()) {
+    std::string text;
+    for (int i = 0; i < n; ++i) {
+      text += rings.closed[i] ? "closed" : "open";
+      for (int a = 0; a < rings.size(i); ++a) text += ' ' + std::to_string(rings.ring(i)[a]);
+      text.push_back('\n');
+    }
+    write_text_file_atomically(o.rings, text);
+  }
+  if (!o.mesh.empty()) write_obj(o.mesh, Mesh{cloud.P, F});
+  if (!o.normals.empty()) {
+    std::string text;
+    for (int i = 0; i < n; ++i) {
+      for (int c = 0; c < 6; ++c) {
+        if (c) text.push_back(' ');
+        append_number(text, c < 3 ? cloud.P(i, c) : cloud.normals(i, c - 3));
+      }
+      text.push_back('\n');
+    }
+    write_text_file_atomically(o.normals, text);
+  }
+  if (!o.sihks.empty()) {
+    const MeshOperators ops = point_cloud_operators(cloud, rings);
+    const Spectrum spectrum = laplace_spectrum(ops, o.eigenpairs);
+    const Eigen::MatrixXd d = scale_invariant_hks(spectrum);
+    std::string text;
+    for (int i = 0; i < n; ++i) {
+      for (Eigen::Index j = 0; j < d.cols(); ++j) {
+        if (j) text.push_back(' ');
+        append_number(text, d(i, j));
+      }
+      text.push_back('\n');
+    }
+    write_text_file_atomically(o.sihks, text);
+    std::cout << "  eigenvalues        " << spectrum.size() << ", lambda_1 " << spectrum.values[1]
+              << ", negative weights " << 100 * negative_weight_fraction(ops.L) << " %\n";
+  }
+  return 0;
+}
+
 void add_points_command(CLI::App& app, CommandRun& run) {
   auto* cmd = app.add_subcommand(
       "points", "Normals, one-rings, ring mesh and SIHKS of a point set (a target without faces)");
-  struct Options {
-    std::string file, rings, mesh, normals, sihks;
-    bool as_points = false;
-    int eigenpairs = 100;
-    double size = PointCloudOptions{}.size;
-  };
-  auto opts = std::make_shared<Options>();
+  auto opts = std::make_shared<PointsOptions>();
   cmd->add_option("FILE", opts->file, "Point set (.xyz) or, with --as-points, any mesh file")->required();
   cmd->add_flag("--as-points", opts->as_points, "Take a mesh file's vertices and drop its faces");
   cmd->add_option("--out-rings", opts->rings,
                   "Text file: line i is point i's ring, 'closed' or 'open' then its neighbours "
                   "(0-based) counter-clockwise about the outward normal");
-  cmd->add_option("--out-mesh", opts->mesh, "OBJ of the triangles all three corners' rings agree on");
+  cmd->add_option("--out-mesh", opts->mesh, "OBJ of the mesh reconstructed from the rings");
   cmd->add_option("--out-normals", opts->normals, "Text file: line i is 'x y z nx ny nz' of point i");
   cmd->add_option("--sihks", opts->sihks, "Text file: line i is point i's scale-invariant heat kernel signature");
   cmd->add_option("--eigenpairs", opts->eigenpairs, "Laplace-Beltrami eigenpairs for --sihks")
@@ -67,66 +131,11 @@ void add_points_command(CLI::App& app, CommandRun& run) {
       ->capture_default_str();
   cmd->callback([&run, opts] {
     run = [opts] {
-      const Vertices P = load_points(opts->file, opts->as_points);
-      PointCloudOptions po;
-      po.size = opts->size;
-      const PointCloud cloud = point_cloud(P, po);
-      const OneRings rings = one_rings(cloud);
-      const RingTriangles soup = ring_triangles(rings);
-      const Faces F = ring_mesh(soup, cloud.P);
-      const RingMeshStats s = ring_mesh_stats(cloud.num_points(), F);
-      const int n = cloud.num_points();
-      const int closed = static_cast<int>(std::accumulate(rings.closed.begin(), rings.closed.end(), 0));
-      std::cout << opts->file << '\n'
-                << "  points             " << n << '\n'
-                << "  neighbours k       " << cloud.knn.k << '\n'
-                << "  outward normals    " << std::setprecision(4) << 100 * outward_fraction(cloud.P, cloud.normals)
-                << " % (away from the centroid)\n"
-                << "  closed rings       " << closed << " (" << 100.0 * closed / n << " %), mean size "
-                << static_cast<double>(rings.neighbors.size()) / n << '\n'
-                << "  ring triangles     " << soup.num_faces() << '\n'
-                << "  ring mesh          " << s.faces << " faces, " << s.covered_points << " points covered, "
-                << s.boundary_edges << " boundary edges, " << s.non_manifold_edges << " non-manifold, "
-                << s.misoriented_edges << " misoriented, " << s.components << " components, chi "
-                << s.euler_characteristic << '\n';
-      if (!opts->rings.empty()) {
-        std::string text;
-        for (int i = 0; i < n; ++i) {
-          text += rings.closed[i] ? "closed" : "open";
-          for (int a = 0; a < rings.size(i); ++a) text += ' ' + std::to_string(rings.ring(i)[a]);
-          text.push_back('\n');
-        }
-        write_text_file_atomically(opts->rings, text);
+      try {
+        return points_command(*opts);
+      } catch (const std::invalid_argument& e) {  // points that span no surface
+        throw InputError(opts->file, e.what());
       }
-      if (!opts->mesh.empty()) write_obj(opts->mesh, Mesh{cloud.P, F});
-      if (!opts->normals.empty()) {
-        std::string text;
-        for (int i = 0; i < n; ++i) {
-          for (int c = 0; c < 6; ++c) {
-            if (c) text.push_back(' ');
-            append_number(text, c < 3 ? cloud.P(i, c) : cloud.normals(i, c - 3));
-          }
-          text.push_back('\n');
-        }
-        write_text_file_atomically(opts->normals, text);
-      }
-      if (!opts->sihks.empty()) {
-        const MeshOperators ops = point_cloud_operators(cloud, rings);
-        const Spectrum spectrum = laplace_spectrum(ops, opts->eigenpairs);
-        const Eigen::MatrixXd d = scale_invariant_hks(spectrum);
-        std::string text;
-        for (int i = 0; i < n; ++i) {
-          for (Eigen::Index j = 0; j < d.cols(); ++j) {
-            if (j) text.push_back(' ');
-            append_number(text, d(i, j));
-          }
-          text.push_back('\n');
-        }
-        write_text_file_atomically(opts->sihks, text);
-        std::cout << "  eigenvalues        " << spectrum.size() << ", lambda_1 " << spectrum.values[1]
-                  << ", negative weights " << 100 * negative_weight_fraction(ops.L) << " %\n";
-      }
-      return 0;
     };
   });
 }
