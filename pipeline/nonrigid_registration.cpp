@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "geodesics.h"
 #include "kdtree.h"
@@ -95,10 +96,19 @@ double RegistrationResult::alignment_cost() const {
 RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Mesh& target,
                                      const Vertices& prior, const Eigen::VectorXd& prior_trust, double sqrt_area,
                                      const RegistrationOptions& options, const CancelToken* cancel) {
+  return register_nonrigid(source, graph, target.V, vertex_normals(target.V, target.F), prior, prior_trust,
+                           sqrt_area, options, cancel);
+}
+
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Vertices& target_points,
+                                     const Eigen::Matrix<double, Eigen::Dynamic, 3>& target_normals,
+                                     const Vertices& prior, const Eigen::VectorXd& prior_trust, double sqrt_area,
+                                     const RegistrationOptions& options, const CancelToken* cancel) {
+  if (target_normals.rows() != target_points.rows())
+    throw std::invalid_argument("register_nonrigid: one normal per target point");
   const int n = source.num_vertices(), N = static_cast<int>(graph.nodes.size());
   const auto source_normals = vertex_normals(source.V, source.F);
-  const auto target_normals = vertex_normals(target.V, target.F);
-  const KdTree target_tree(target.V);
+  const KdTree target_tree(target_points);
   std::vector<Eigen::Matrix3d> R(N, Eigen::Matrix3d::Identity());
   std::vector<Eigen::Vector3d> t(N, Eigen::Vector3d::Zero());  // node k moves g_k to g_k + t_k
   std::vector<Eigen::Vector3d> g(N);
@@ -174,7 +184,7 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
         const Eigen::Vector3d nj = target_normals.row(j).transpose();
         if (nj.dot(normals.row(i).transpose()) < options.min_normal_dot) continue;
         // Point-to-plane: x projected on the target's tangent plane at j.
-        const Eigen::Vector3d yj = target.V.row(j).transpose();
+        const Eigen::Vector3d yj = target_points.row(j).transpose();
         const Eigen::Vector3d y = xi - nj * nj.dot(xi - yj);
         const double d = (y - xi).norm();
         if (std::sqrt(d2[c]) > max_d) break;

@@ -57,5 +57,11 @@ struct RegistrationResult {
 RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Mesh& target,
                                      const Vertices& prior_points, const Eigen::VectorXd& prior_weights, double sqrt_area,
                                      const RegistrationOptions& options = {}, const CancelToken* cancel = nullptr);
+// The same onto target points with unit normals (n x 3): all the registration reads of a
+// target, so a point set (point_cloud.h normals) serves as well as a mesh.
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Vertices& target_points,
+                                     const Eigen::Matrix<double, Eigen::Dynamic, 3>& target_normals,
+                                     const Vertices& prior_points, const Eigen::VectorXd& prior_weights, double sqrt_area,
+                                     const RegistrationOptions& options = {}, const CancelToken* cancel = nullptr);
 
 }  // namespace bsc

@@ -171,12 +171,41 @@ Faces ring_mesh(const RingTriangles& triangles, const Vertices& P, bool complete
         return triangles.multiplicity[x] > triangles.multiplicity[y];
       return q[x] > q[y];
     });
-    for (int f : rest) {
-      const int a = triangles.faces(f, 0), b = triangles.faces(f, 1), c = triangles.faces(f, 2);
-      if (fits(a, b, c))
-        keep(a, b, c);
-      else if (triangles.agreeing[f] < triangles.multiplicity[f] && fits(a, c, b))
-        keep(a, c, b);  // the stars were split on its orientation: the other one fits
+    // A triangle joins only where it continues the fans at its corners: each corner is
+    // either still bare or shares one of the triangle's edges there with a kept face. That
+    // keeps one fan per vertex (no second sheet overlapping the first). Passes repeat
+    // while holes keep shrinking.
+    std::vector<int> faces_at(P.rows(), 0);
+    for (const auto& t : kept)
+      for (int v : t) ++faces_at[v];
+    auto continues = [&](int a, int b, int c) {
+      const int t[3] = {a, b, c};
+      for (int k = 0; k < 3; ++k) {
+        const int v = t[k], next = t[(k + 1) % 3], prev = t[(k + 2) % 3];
+        if (faces_at[v] > 0 && !used.count({v, prev}) && !used.count({next, v})) return false;
+      }
+      return true;
+    };
+    auto add = [&](int a, int b, int c) {
+      keep(a, b, c);
+      ++faces_at[a], ++faces_at[b], ++faces_at[c];
+    };
+    for (bool grew = true; grew;) {
+      grew = false;
+      std::vector<int> left;
+      for (int f : rest) {
+        const int a = triangles.faces(f, 0), b = triangles.faces(f, 1), c = triangles.faces(f, 2);
+        if (fits(a, b, c) && continues(a, b, c)) {
+          add(a, b, c);
+          grew = true;
+        } else if (triangles.agreeing[f] < triangles.multiplicity[f] && fits(a, c, b) && continues(a, c, b)) {
+          add(a, c, b);  // the fans were split on its orientation: the other one fits
+          grew = true;
+        } else {
+          left.push_back(f);
+        }
+      }
+      rest.swap(left);
     }
   }
   Faces F(kept.size(), 3);

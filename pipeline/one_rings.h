@@ -48,10 +48,12 @@ RingTriangles ring_triangles(const OneRings& rings);
 // A triangle mesh on the points, consistently oriented where the normals are: first the
 // ring triangles held by all three corners' fans with one orientation in all three; then,
 // with `complete`, the remaining ones (held by more fans first, better shaped first) that
-// use no directed edge already used, so each edge ends with at most two faces crossing it
-// in opposite directions. That closes most holes left where neighbouring fans disagree
-// (a near-cocircular quad split both ways: the first diagonal taken excludes the other).
-// Not guaranteed manifold at vertices nor complete (see ring_mesh_stats).
+// use no directed edge already used (so each edge ends with at most two faces crossing it
+// in opposite directions) and continue the fan at each of their corners (a corner is bare
+// or shares an edge of the triangle with a kept face). That closes most holes left where
+// neighbouring fans disagree (a near-cocircular quad split both ways: the first diagonal
+// taken excludes the other) without stacking a second sheet. Not guaranteed manifold at
+// vertices nor complete (see ring_mesh_stats).
 Faces ring_mesh(const RingTriangles& triangles, const Vertices& P, bool complete = true);
 
 struct RingMeshStats {

@@ -145,12 +145,39 @@ void orient_along_spanning_tree(const Vertices& P, const NearestNeighbors& knn, 
   }
 }
 
+// A spanning tree attaches some points through one bad edge (a sharp crease, a fingertip
+// whose PCA plane is poor): each then disagrees with its whole neighbourhood. Flip every
+// point whose neighbours near its tangent plane (not the far side of a thin part, which
+// legitimately faces the other way) mostly point the other way; a few passes.
+void flip_against_neighbourhood(const Vertices& P, const NearestNeighbors& knn, Normals& N) {
+  const int n = static_cast<int>(P.rows());
+  const double max_slope = 1.0;  // 45 degrees, as the one-rings use
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<int> flip;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d ni = N.row(i).transpose(), c = P.row(i).transpose();
+      double vote = 0;
+      for (int a = 0; a < knn.k; ++a) {
+        const int j = knn.of(i)[a];
+        const Eigen::Vector3d d = P.row(j).transpose() - c;
+        const double h = d.dot(ni);
+        if (std::abs(h) > max_slope * std::sqrt(std::max(0.0, d.squaredNorm() - h * h))) continue;
+        vote += ni.dot(N.row(j).transpose());
+      }
+      if (vote < 0) flip.push_back(i);
+    }
+    if (flip.empty()) break;
+    for (int i : flip) N.row(i) *= -1;
+  }
+}
+
 }  // namespace
 
 void orient_normals(const Vertices& P, const NearestNeighbors& knn, Normals& N, NormalOrientation orientation) {
   if (P.rows() == 0) return;
   if (orientation == NormalOrientation::SpanningTree && knn.k > 0) {
     orient_along_spanning_tree(P, knn, N);
+    flip_against_neighbourhood(P, knn, N);
   } else {
     const Eigen::RowVector3d c = P.colwise().mean();
     for (Eigen::Index i = 0; i < P.rows(); ++i)

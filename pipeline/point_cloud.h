@@ -12,7 +12,9 @@
 // crosses flat regions first and sharp creases last), flipping each normal to agree with its
 // tree parent. Each connected piece of the graph starts from its point farthest from the
 // piece's centroid, whose normal is made to point away from that centroid (an extreme
-// point of a closed surface sees the outside along its normal). Last, a global vote: if
+// point of a closed surface sees the outside along its normal). A tree attaches a few
+// points through one bad edge (a crease, a fingertip): a local vote then flips each point
+// whose neighbours near its tangent plane mostly disagree with it. Last, a global vote: if
 // most normals point towards the centroid of the whole set, all are flipped. The centroid
 // fallback (NormalOrientation::Centroid) orients each normal away from the centroid on its
 // own: right on star-shaped shapes, wrong on a person's inner arms and legs.

@@ -92,4 +92,19 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
   return out;
 }
 
+void use_point_cloud_distances(ShapeFeatures& source, const PointCloudOptions& cloud_options) {
+  const Vertices& V = source.mesh.V;
+  const PointCloud cloud = point_cloud(V, cloud_options);
+  auto ops = std::make_shared<const MeshOperators>(point_cloud_operators(cloud, one_rings(cloud)));
+  const HeatGeodesicSolver heat(V, ops->faces, ops);
+  source.sqrt_area = std::sqrt(ops->area);
+  const auto& b = source.base.vertices;
+  source.base_distances = heat.distances(b) / source.sqrt_area;
+  const int m = static_cast<int>(b.size());
+  source.base.geodesics.resize(m, m);
+  for (int x = 0; x < m; ++x)
+    for (int y = 0; y < m; ++y)
+      source.base.geodesics(x, y) = 0.5 * (source.base_distances(b[x], y) + source.base_distances(b[y], x));
+}
+
 }  // namespace bsc

@@ -36,4 +36,11 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
                                     const PointCloudOptions& cloud_options = {},
                                     const CancelToken* cancel = nullptr);
 
+// Recomputes a mesh source's distances to its base points (base_distances, base.geodesics,
+// sqrt_area) with the point-cloud operators and heat method on its vertices, so that a mesh
+// source and a point-set target are embedded with one discretisation: the mesh and
+// point-cloud heat methods are both within ~1 % of the exact geodesics, but their errors
+// differ in pattern, and the embedding compares them directly.
+void use_point_cloud_distances(ShapeFeatures& source, const PointCloudOptions& cloud_options = {});
+
 }  // namespace bsc
