@@ -38,7 +38,9 @@ const bsc::Vertices* crane_points(benchmark::State& state) {
   return sets[level].get();
 }
 
-void sizes(benchmark::internal::Benchmark* b) { b->DenseRange(0, 1)->Unit(benchmark::kMillisecond); }
+void sizes(benchmark::internal::Benchmark* b) {
+  b->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
+}
 
 // kNN (k-d tree), PCA normals, spanning-tree orientation.
 void BM_PointCloudNormals(benchmark::State& state) {
@@ -63,7 +65,8 @@ void BM_PointCloudOperators(benchmark::State& state) {
   if (!P) return;
   const bsc::PointCloud cloud = bsc::point_cloud(*P);
   const bsc::OneRings rings = bsc::one_rings(cloud);
-  for (auto _ : state) benchmark::DoNotOptimize(bsc::point_cloud_operators(cloud, rings).mass.data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(bsc::point_cloud_operators(cloud, rings).mass.data());
 }
 BENCHMARK(BM_PointCloudOperators)->Apply(sizes);
 

@@ -8,7 +8,8 @@
 
 namespace bsc {
 
-double orientation_2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+double orientation_2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                      const Eigen::Vector2d& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
@@ -74,9 +75,9 @@ Faces delaunay_triangulation_2d(const Points2& points) {
     for (int t = 0; t < static_cast<int>(tris.size()); ++t) {
       if (!tris[t].alive) continue;
       const auto& v = tris[t].v;
-      const double o = std::min({orientation_2d(p[v[0]], p[v[1]], q),
-                                 orientation_2d(p[v[1]], p[v[2]], q),
-                                 orientation_2d(p[v[2]], p[v[0]], q)});
+      const double o =
+          std::min({orientation_2d(p[v[0]], p[v[1]], q), orientation_2d(p[v[1]], p[v[2]], q),
+                    orientation_2d(p[v[2]], p[v[0]], q)});
       if (o > best) {
         best = o;
         home = t;
@@ -107,7 +108,8 @@ Faces delaunay_triangulation_2d(const Points2& points) {
           const auto& w = tris[u].v;
           // Also take the far triangle when q does not lie strictly left of a -> b: the new
           // triangle (a, b, q) would be flat or clockwise.
-          inside = in_circle_2d(p[w[0]], p[w[1]], p[w[2]], q) > 0 || orientation_2d(p[a], p[b], q) <= 0;
+          inside =
+              in_circle_2d(p[w[0]], p[w[1]], p[w[2]], q) > 0 || orientation_2d(p[a], p[b], q) <= 0;
         }
         if (inside) {
           in_cavity[u] = 1;
@@ -121,7 +123,9 @@ Faces delaunay_triangulation_2d(const Points2& points) {
     // Edges of the cavity's boundary seen from inside the cavity may include one whose far
     // triangle joined the cavity later (found before it was added): drop those.
     boundary.erase(std::remove_if(boundary.begin(), boundary.end(),
-                                  [&](const BoundaryEdge& e) { return e.outside >= 0 && in_cavity[e.outside]; }),
+                                  [&](const BoundaryEdge& e) {
+                                    return e.outside >= 0 && in_cavity[e.outside];
+                                  }),
                    boundary.end());
     for (int t : cavity) tris[t].alive = false;
     // Fan the boundary to q: triangle (a, b, q) per boundary edge a -> b.

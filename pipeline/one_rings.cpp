@@ -23,7 +23,8 @@ std::vector<int> one_ring(const PointCloud& cloud, int i, bool* closed) {
   const Eigen::Vector3d c = cloud.P.row(i).transpose();
   const int* nb = cloud.knn.of(i);
   const double reach2 = (cloud.P.row(nb[k - 1]).transpose() - c).squaredNorm();
-  const double max_slope = std::tan(cloud.options.ring_max_elevation * 3.14159265358979323846 / 180.0);
+  const double max_slope =
+      std::tan(cloud.options.ring_max_elevation * 3.14159265358979323846 / 180.0);
   Points2 Q(k + 1, 2);
   std::vector<int> global(k + 1, i);
   Q.row(0).setZero();
@@ -86,7 +87,8 @@ OneRings one_rings(const PointCloud& cloud) {
     out.closed[i] = closed;
   }
   out.offsets.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) out.offsets[i + 1] = out.offsets[i] + static_cast<int>(rings[i].size());
+  for (int i = 0; i < n; ++i)
+    out.offsets[i + 1] = out.offsets[i] + static_cast<int>(rings[i].size());
   out.neighbors.reserve(out.offsets[n]);
   for (const auto& r : rings) out.neighbors.insert(out.neighbors.end(), r.begin(), r.end());
   return out;
@@ -198,7 +200,8 @@ Faces ring_mesh(const RingTriangles& triangles, const Vertices& P, bool complete
         if (fits(a, b, c) && continues(a, b, c)) {
           add(a, b, c);
           grew = true;
-        } else if (triangles.agreeing[f] < triangles.multiplicity[f] && fits(a, c, b) && continues(a, c, b)) {
+        } else if (triangles.agreeing[f] < triangles.multiplicity[f] && fits(a, c, b) &&
+                   continues(a, c, b)) {
           add(a, c, b);  // the fans were split on its orientation: the other one fits
           grew = true;
         } else {

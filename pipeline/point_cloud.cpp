@@ -13,7 +13,8 @@
 namespace bsc {
 
 int neighborhood_size(int num_points, const PointCloudOptions& options) {
-  if (options.min_neighbors < 1 || options.max_neighbors < options.min_neighbors || !(options.size >= 0))
+  if (options.min_neighbors < 1 || options.max_neighbors < options.min_neighbors ||
+      !(options.size >= 0))
     throw std::invalid_argument("point cloud: neighbourhood bounds must satisfy 1 <= min <= max");
   const int k = static_cast<int>(std::lround(options.size * num_points));
   return std::clamp(k, options.min_neighbors, options.max_neighbors);
@@ -128,7 +129,8 @@ void orient_along_spanning_tree(const Vertices& P, const NearestNeighbors& knn, 
   for (int r = 0; r < n; ++r) {
     if (seed[r] < 0) continue;
     const int s = seed[r];
-    if ((P.row(s).transpose() - centroid[r] / count[r]).dot(N.row(s).transpose()) < 0) N.row(s) *= -1;
+    if ((P.row(s).transpose() - centroid[r] / count[r]).dot(N.row(s).transpose()) < 0)
+      N.row(s) *= -1;
     queue.push({0.0, {s, -1}});
     while (!queue.empty()) {
       const auto [cost, edge] = queue.top();
@@ -173,7 +175,8 @@ void flip_against_neighbourhood(const Vertices& P, const NearestNeighbors& knn, 
 
 }  // namespace
 
-void orient_normals(const Vertices& P, const NearestNeighbors& knn, Normals& N, NormalOrientation orientation) {
+void orient_normals(const Vertices& P, const NearestNeighbors& knn, Normals& N,
+                    NormalOrientation orientation) {
   if (P.rows() == 0) return;
   if (orientation == NormalOrientation::SpanningTree && knn.k > 0) {
     orient_along_spanning_tree(P, knn, N);

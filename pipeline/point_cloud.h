@@ -29,7 +29,7 @@ using Normals = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 enum class NormalOrientation { SpanningTree, Centroid };
 
 struct PointCloudOptions {
-  double size = 0.012;  // k = round(size * number of points) ...
+  double size = 0.012;    // k = round(size * number of points) ...
   int min_neighbors = 8;  // ... clamped to [min_neighbors, max_neighbors]
   int max_neighbors = 30;
   NormalOrientation orientation = NormalOrientation::SpanningTree;

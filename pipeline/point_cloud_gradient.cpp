@@ -38,7 +38,8 @@ bool fit_gradient(const PointCloud& cloud, int i, const int* neighbors, int coun
 
 }  // namespace
 
-Eigen::SparseMatrix<double> point_cloud_gradient_operator(const PointCloud& cloud, const OneRings& rings) {
+Eigen::SparseMatrix<double> point_cloud_gradient_operator(const PointCloud& cloud,
+                                                          const OneRings& rings) {
   const int n = cloud.num_points();
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<size_t>(n) * 3 * 8);
@@ -71,9 +72,9 @@ Eigen::Matrix<double, Eigen::Dynamic, 3> point_cloud_gradients(const Eigen::Spar
   return out;
 }
 
-Eigen::VectorXd signed_gradient_angle_of_point_gradients(const Normals& N,
-                                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& gu,
-                                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& gv) {
+Eigen::VectorXd signed_gradient_angle_of_point_gradients(
+    const Normals& N, const Eigen::Matrix<double, Eigen::Dynamic, 3>& gu,
+    const Eigen::Matrix<double, Eigen::Dynamic, 3>& gv) {
   Eigen::VectorXd s = Eigen::VectorXd::Zero(N.rows());
   for (Eigen::Index i = 0; i < N.rows(); ++i) {
     const Eigen::Vector3d a = gu.row(i).transpose(), b = gv.row(i).transpose();
@@ -83,8 +84,10 @@ Eigen::VectorXd signed_gradient_angle_of_point_gradients(const Normals& N,
   return s;
 }
 
-Eigen::VectorXd point_cloud_signed_gradient_angle(const PointCloud& cloud, const Eigen::SparseMatrix<double>& G,
-                                                  const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+Eigen::VectorXd point_cloud_signed_gradient_angle(const PointCloud& cloud,
+                                                  const Eigen::SparseMatrix<double>& G,
+                                                  const Eigen::VectorXd& u,
+                                                  const Eigen::VectorXd& v) {
   return signed_gradient_angle_of_point_gradients(cloud.normals, point_cloud_gradients(G, u),
                                                   point_cloud_gradients(G, v));
 }

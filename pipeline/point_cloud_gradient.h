@@ -15,7 +15,8 @@
 namespace bsc {
 
 // 3n x n: rows 3i .. 3i + 2 give grad u at point i (a tangent vector in 3D).
-Eigen::SparseMatrix<double> point_cloud_gradient_operator(const PointCloud& cloud, const OneRings& rings);
+Eigen::SparseMatrix<double> point_cloud_gradient_operator(const PointCloud& cloud,
+                                                          const OneRings& rings);
 
 // n x 3 gradients of u from that operator.
 Eigen::Matrix<double, Eigen::Dynamic, 3> point_cloud_gradients(const Eigen::SparseMatrix<double>& G,
@@ -23,10 +24,12 @@ Eigen::Matrix<double, Eigen::Dynamic, 3> point_cloud_gradients(const Eigen::Spar
 
 // sin of the signed angle from grad u to grad v about the normal,
 // n . (grad u x grad v) / (|grad u| |grad v|), per point (0 where a gradient vanishes).
-Eigen::VectorXd signed_gradient_angle_of_point_gradients(const Normals& N,
-                                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& gu,
-                                                         const Eigen::Matrix<double, Eigen::Dynamic, 3>& gv);
-Eigen::VectorXd point_cloud_signed_gradient_angle(const PointCloud& cloud, const Eigen::SparseMatrix<double>& G,
-                                                  const Eigen::VectorXd& u, const Eigen::VectorXd& v);
+Eigen::VectorXd signed_gradient_angle_of_point_gradients(
+    const Normals& N, const Eigen::Matrix<double, Eigen::Dynamic, 3>& gu,
+    const Eigen::Matrix<double, Eigen::Dynamic, 3>& gv);
+Eigen::VectorXd point_cloud_signed_gradient_angle(const PointCloud& cloud,
+                                                  const Eigen::SparseMatrix<double>& G,
+                                                  const Eigen::VectorXd& u,
+                                                  const Eigen::VectorXd& v);
 
 }  // namespace bsc

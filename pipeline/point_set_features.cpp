@@ -15,7 +15,9 @@ namespace bsc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
 void check(const CancelToken* cancel) {
   if (cancel) cancel->throw_if_cancelled();
 }
@@ -23,7 +25,8 @@ void check(const CancelToken* cancel) {
 }  // namespace
 
 PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptions& options,
-                                    const PointCloudOptions& cloud_options, const CancelToken* cancel) {
+                                    const PointCloudOptions& cloud_options,
+                                    const CancelToken* cancel) {
   PointSetFeatures out;
   ShapeFeatures& f = out.shape;
   auto t = Clock::now();
@@ -41,7 +44,8 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
   f.mesh.V = P;
   f.mesh.F = ring_mesh(ring_triangles(*rings), P);
   out.mesh_stats = ring_mesh_stats(cloud->num_points(), f.mesh.F);
-  out.gradient = std::make_shared<Eigen::SparseMatrix<double>>(point_cloud_gradient_operator(*cloud, *rings));
+  out.gradient =
+      std::make_shared<Eigen::SparseMatrix<double>>(point_cloud_gradient_operator(*cloud, *rings));
   f.timings_ms["operators"] = ms_since(t);
   check(cancel);
 
@@ -66,8 +70,8 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
 
   t = Clock::now();
   const auto& bp = options.base_points;
-  f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area, bp.max_points,
-                                 bp.min_prominence);
+  f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area,
+                                 bp.max_points, bp.min_prominence);
   const int m = static_cast<int>(f.base.vertices.size());
   f.base_distances = f.heat->distances(f.base.vertices) / f.sqrt_area;
   f.base.descriptors.resize(m, f.sihks.cols());
@@ -75,7 +79,8 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
   for (int a = 0; a < m; ++a) {
     f.base.descriptors.row(a) = f.sihks.row(f.base.vertices[a]);
     for (int b = 0; b < m; ++b)
-      f.base.geodesics(a, b) = 0.5 * (f.base_distances(f.base.vertices[a], b) + f.base_distances(f.base.vertices[b], a));
+      f.base.geodesics(a, b) =
+          0.5 * (f.base_distances(f.base.vertices[a], b) + f.base_distances(f.base.vertices[b], a));
   }
   f.base_symmetry = base_point_symmetry(f.base, options.symmetry_max_distortion);
   f.timings_ms["base points"] = ms_since(t);
@@ -104,7 +109,8 @@ void use_point_cloud_distances(ShapeFeatures& source, const PointCloudOptions& c
   source.base.geodesics.resize(m, m);
   for (int x = 0; x < m; ++x)
     for (int y = 0; y < m; ++y)
-      source.base.geodesics(x, y) = 0.5 * (source.base_distances(b[x], y) + source.base_distances(b[y], x));
+      source.base.geodesics(x, y) =
+          0.5 * (source.base_distances(b[x], y) + source.base_distances(b[y], x));
 }
 
 }  // namespace bsc

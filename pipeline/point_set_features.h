@@ -23,7 +23,7 @@
 namespace bsc {
 
 struct PointSetFeatures {
-  ShapeFeatures shape;  // mesh.V = the points, mesh.F = the ring mesh
+  ShapeFeatures shape;                      // mesh.V = the points, mesh.F = the ring mesh
   std::shared_ptr<const PointCloud> cloud;  // k nearest neighbours and oriented PCA normals
   std::shared_ptr<const OneRings> rings;
   std::shared_ptr<const Eigen::SparseMatrix<double>> gradient;  // point_cloud_gradient_operator

@@ -72,7 +72,8 @@ TEST(Delaunay2d, EmptyCircumcirclesAndEulerCount) {
       const auto a = pt(F(f, 0)), b = pt(F(f, 1)), c = pt(F(f, 2));
       ASSERT_GT(orientation_2d(a, b, c), 0) << "triangle " << f << " is not counter-clockwise";
       for (int i = 0; i < P.rows(); ++i)
-        if (i != F(f, 0) && i != F(f, 1) && i != F(f, 2) && in_circle_2d(a, b, c, pt(i)) > 1e-12) ++violations;
+        if (i != F(f, 0) && i != F(f, 1) && i != F(f, 2) && in_circle_2d(a, b, c, pt(i)) > 1e-12)
+          ++violations;
     }
     EXPECT_EQ(violations, 0) << "seed " << seed;
     // A triangulation of the convex hull: every edge in one or two triangles, the one-triangle
@@ -140,7 +141,8 @@ TEST(OneRings, MatchGlobalDelaunayOnAPlane) {
     EXPECT_TRUE(rings.closed[i]) << "point " << i;
     std::vector<int> want = expected[i];
     // The ring turns counter-clockwise about the point's normal, whichever way it points.
-    if (cloud.normals.row(i).dot(plane_normal.transpose()) < 0) std::reverse(want.begin(), want.end());
+    if (cloud.normals.row(i).dot(plane_normal.transpose()) < 0)
+      std::reverse(want.begin(), want.end());
     const bool same = same_cycle(ring_vector(rings, i), want);
     matched += same;
     if (!same) {
@@ -148,13 +150,15 @@ TEST(OneRings, MatchGlobalDelaunayOnAPlane) {
       // is not among the k nearest points, so the local triangulation cannot see it.
       const int* nb = cloud.knn.of(i);
       bool outside = false;
-      for (int j : want) outside = outside || std::find(nb, nb + cloud.knn.k, j) == nb + cloud.knn.k;
+      for (int j : want)
+        outside = outside || std::find(nb, nb + cloud.knn.k, j) == nb + cloud.knn.k;
       ++mismatched;
       explained += outside;
     }
   }
   ASSERT_GT(interior, 1300);
-  EXPECT_EQ(explained, mismatched) << "rings that differ although the k nearest hold every Delaunay neighbour";
+  EXPECT_EQ(explained, mismatched)
+      << "rings that differ although the k nearest hold every Delaunay neighbour";
   // About 1 % of a uniform random sample has a Delaunay neighbour beyond its 24 nearest.
   EXPECT_GE(matched, 0.985 * interior) << matched << " of " << interior << " rings match";
 }
@@ -189,7 +193,8 @@ TEST(OneRings, ClosedOrderedAndSymmetricOnSpheres) {
   for (const auto& c : cases) {
     const PointCloud cloud = point_cloud(c.P);
     for (int i = 0; i < cloud.num_points(); ++i)
-      ASSERT_GT(cloud.normals.row(i).dot(cloud.P.row(i)), 0.99) << c.name << ": normal " << i << " not outward";
+      ASSERT_GT(cloud.normals.row(i).dot(cloud.P.row(i)), 0.99)
+          << c.name << ": normal " << i << " not outward";
     const OneRings rings = one_rings(cloud);
     int closed = 0, in_range = 0, symmetric = 0, total = 0;
     for (int i = 0; i < cloud.num_points(); ++i) {
@@ -226,7 +231,8 @@ TEST(RingMesh, IsAClosedOrientedSphereOnAnEvenSample) {
   EXPECT_LE(s.boundary_edges, 0.01 * 3 * F.rows());
   // Every face outward.
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::Vector3d a = cloud.P.row(F(f, 0)), b = cloud.P.row(F(f, 1)), c = cloud.P.row(F(f, 2));
+    const Eigen::Vector3d a = cloud.P.row(F(f, 0)), b = cloud.P.row(F(f, 1)),
+                          c = cloud.P.row(F(f, 2));
     ASSERT_GT((b - a).cross(c - a).dot(a + b + c), 0) << "face " << f;
   }
 }
@@ -238,13 +244,15 @@ TEST(PointCloud, SpanningTreeOrientationAgreesWithMeshNormals) {
   const PointCloud cloud = point_cloud(t.V);
   const auto mesh_normals = vertex_normals(t.V, t.F);
   int agree = 0;
-  for (int i = 0; i < cloud.num_points(); ++i) agree += cloud.normals.row(i).dot(mesh_normals.row(i)) > 0;
+  for (int i = 0; i < cloud.num_points(); ++i)
+    agree += cloud.normals.row(i).dot(mesh_normals.row(i)) > 0;
   EXPECT_EQ(agree, cloud.num_points());
   PointCloudOptions centroid;
   centroid.orientation = NormalOrientation::Centroid;
   const PointCloud naive = point_cloud(t.V, centroid);
   int naive_agree = 0;
-  for (int i = 0; i < naive.num_points(); ++i) naive_agree += naive.normals.row(i).dot(mesh_normals.row(i)) > 0;
+  for (int i = 0; i < naive.num_points(); ++i)
+    naive_agree += naive.normals.row(i).dot(mesh_normals.row(i)) > 0;
   EXPECT_LT(naive_agree, 0.9 * naive.num_points()) << "the torus should defeat the centroid rule";
 }
 
@@ -256,7 +264,8 @@ TEST(PointCloud, CranePointNormalsAgreeWithTheMesh) {
   const PointCloud cloud = point_cloud(P);
   const auto mesh_normals = vertex_normals(mesh.V, mesh.F);
   int agree = 0;
-  for (int i = 0; i < cloud.num_points(); ++i) agree += cloud.normals.row(i).dot(mesh_normals.row(order[i])) > 0;
+  for (int i = 0; i < cloud.num_points(); ++i)
+    agree += cloud.normals.row(i).dot(mesh_normals.row(order[i])) > 0;
   EXPECT_GE(agree, 0.98 * cloud.num_points()) << agree << " of " << cloud.num_points();
 
   const OneRings rings = one_rings(cloud);
@@ -264,10 +273,11 @@ TEST(PointCloud, CranePointNormalsAgreeWithTheMesh) {
   const RingMeshStats s = ring_mesh_stats(cloud.num_points(), F);
   int closed = 0;
   for (char c : rings.closed) closed += c;
-  std::cout << "crane points " << cloud.num_points() << " (k " << cloud.knn.k << "): normals agree " << agree
-            << ", closed rings " << closed << "; ring mesh: faces " << s.faces << ", covered " << s.covered_points
-            << ", boundary edges " << s.boundary_edges << ", non-manifold edges " << s.non_manifold_edges
-            << ", misoriented edges " << s.misoriented_edges << ", components " << s.components << ", chi "
+  std::cout << "crane points " << cloud.num_points() << " (k " << cloud.knn.k << "): normals agree "
+            << agree << ", closed rings " << closed << "; ring mesh: faces " << s.faces
+            << ", covered " << s.covered_points << ", boundary edges " << s.boundary_edges
+            << ", non-manifold edges " << s.non_manifold_edges << ", misoriented edges "
+            << s.misoriented_edges << ", components " << s.components << ", chi "
             << s.euler_characteristic << '\n';
   EXPECT_GE(closed, 0.97 * cloud.num_points());
   EXPECT_GE(s.covered_points, 0.97 * cloud.num_points());

@@ -31,7 +31,8 @@ std::filesystem::path write_xyz(const test::TempDir& dir, const Vertices& P) {
   std::ofstream out(path);
   out.precision(17);
   out << "# a sphere\n";
-  for (Eigen::Index i = 0; i < P.rows(); ++i) out << P(i, 0) << ' ' << P(i, 1) << ' ' << P(i, 2) << '\n';
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    out << P(i, 0) << ' ' << P(i, 1) << ' ' << P(i, 2) << '\n';
   return path;
 }
 
@@ -39,9 +40,10 @@ TEST(PointsCli, WritesRingsMeshNormalsAndSihks) {
   test::TempDir dir;
   const Vertices P = test::fibonacci_sphere_points(1500);
   const auto xyz = write_xyz(dir, P);
-  const auto r = test::run_bsc({"points", xyz.string(), "--out-rings", (dir / "rings.txt").string(), "--out-mesh",
-                                (dir / "rings.obj").string(), "--out-normals", (dir / "normals.txt").string(),
-                                "--sihks", (dir / "sihks.txt").string(), "--eigenpairs", "30"});
+  const auto r = test::run_bsc({"points", xyz.string(), "--out-rings", (dir / "rings.txt").string(),
+                                "--out-mesh", (dir / "rings.obj").string(), "--out-normals",
+                                (dir / "normals.txt").string(), "--sihks",
+                                (dir / "sihks.txt").string(), "--eigenpairs", "30"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("closed rings       1500 (100 %)"), std::string::npos) << r.out;
 
@@ -81,8 +83,8 @@ TEST(PointsCli, MeshFilesNeedAsPoints) {
   const auto refused = test::run_bsc({"points", (dir / "sphere.obj").string()});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("--as-points"), std::string::npos) << refused.err;
-  const auto accepted =
-      test::run_bsc({"points", (dir / "sphere.obj").string(), "--as-points", "--out-rings", (dir / "r.txt").string()});
+  const auto accepted = test::run_bsc({"points", (dir / "sphere.obj").string(), "--as-points",
+                                       "--out-rings", (dir / "r.txt").string()});
   EXPECT_EQ(accepted.exit_code, 0) << accepted.err;
   EXPECT_EQ(read_rows(dir / "r.txt").size(), static_cast<size_t>(sphere.num_vertices()));
 }
@@ -95,8 +97,10 @@ TEST(PointsCli, BadInputsExitWithCode2) {
   test::write_text(dir / "bad.xyz", "0 0 0\n1 zero 0\n");
   EXPECT_EQ(test::run_bsc({"points", (dir / "bad.xyz").string()}).exit_code, 2);
   EXPECT_EQ(test::run_bsc({"points", (dir / "missing.xyz").string()}).exit_code, 2);
-  test::write_text(dir / "flat.xyz", "0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 0\n5 0 0\n6 0 0\n7 0 0\n8 0 0\n9 0 0\n");
-  const auto line = test::run_bsc({"points", (dir / "flat.xyz").string(), "--sihks", (dir / "s.txt").string()});
+  test::write_text(dir / "flat.xyz",
+                   "0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 0\n5 0 0\n6 0 0\n7 0 0\n8 0 0\n9 0 0\n");
+  const auto line =
+      test::run_bsc({"points", (dir / "flat.xyz").string(), "--sihks", (dir / "s.txt").string()});
   EXPECT_EQ(line.exit_code, 2) << line.err;
 }
 

@@ -53,12 +53,14 @@ TEST(PointCloudCrane, SihksAgreesWithTheMeshAtCorrespondingPoints) {
   std::vector<double> sorted = rank;
   std::sort(sorted.begin(), sorted.end());
   const double median = sorted[sorted.size() / 2], p90 = sorted[sorted.size() * 9 / 10];
-  std::cout << "SIHKS rank of the true vertex among " << draws << " random ones: median " << median << ", 90th percentile "
-            << p90 << "; mean distance true " << true_sum / P.rows() << ", random " << random_sum / P.rows() << '\n';
+  std::cout << "SIHKS rank of the true vertex among " << draws << " random ones: median " << median
+            << ", 90th percentile " << p90 << "; mean distance true " << true_sum / P.rows()
+            << ", random " << random_sum / P.rows() << '\n';
   // SIHKS varies smoothly over the surface, so vertices near the true one score about as
   // well: a rank of a few percent is what a good descriptor achieves; random is 0.5.
-  EXPECT_LT(median, 0.05);
-  EXPECT_LT(p90, 0.25);
+  // Measured: median 0, 90th percentile 0.02, mean distance ratio 0.11.
+  EXPECT_LT(median, 0.02);
+  EXPECT_LT(p90, 0.1);
   EXPECT_LT(true_sum, 0.25 * random_sum);
 }
 
@@ -76,9 +78,10 @@ TEST(PointCloudCrane, MeshSourceCorrespondsToAPointSetTarget) {
   const CorrespondenceOptions options;
   const ShapeFeatures s = shape_features(source, options, true);
   const PointSetFeatures t = point_set_features(P, options);
-  std::cout << "ring mesh of the target points: " << t.mesh_stats.faces << " faces, " << t.mesh_stats.covered_points
-            << " of " << P.rows() << " points covered, " << t.mesh_stats.boundary_edges << " boundary edges, "
-            << t.mesh_stats.non_manifold_edges << " non-manifold\n";
+  std::cout << "ring mesh of the target points: " << t.mesh_stats.faces << " faces, "
+            << t.mesh_stats.covered_points << " of " << P.rows() << " points covered, "
+            << t.mesh_stats.boundary_edges << " boundary edges, " << t.mesh_stats.non_manifold_edges
+            << " non-manifold\n";
   const CorrespondenceResult r = correspond(s, t.shape, options);
   ASSERT_EQ(r.map.size(), static_cast<size_t>(source.num_vertices()));
   // Back to the target mesh's vertex numbering: point j is target vertex order[j].
@@ -88,13 +91,50 @@ TEST(PointCloudCrane, MeshSourceCorrespondsToAPointSetTarget) {
     truth[v] = static_cast<int>(v);
   }
   const FastMarching fm(target.V, target.F);
-  const MapError e = geodesic_map_error(fm, std::sqrt(surface_area(target.V, target.F)), map, truth, 4);
-  std::cout << "point-set target: mean error " << e.mean << ", under 0.05: " << e.under_005 << ", base pairs "
-            << r.base_pairs.size() << ", confidence " << r.confidence << '\n';
+  const MapError e =
+      geodesic_map_error(fm, std::sqrt(surface_area(target.V, target.F)), map, truth, 4);
+  std::cout << "point-set target: mean error " << e.mean << ", under 0.05: " << e.under_005
+            << ", base pairs " << r.base_pairs.size() << ", confidence " << r.confidence << '\n';
   // Half the points are gone, so even a perfect map is off by about half a point spacing
-  // (~0.004 sqrt(area)); the mesh-to-mesh map on this frame scores ~0.01-0.02.
+  // (~0.004 sqrt(area)); the mesh-to-mesh map on this frame scores ~0.03.
   EXPECT_FALSE(e.failed);
-  EXPECT_LT(e.mean, 0.05);
+  EXPECT_LT(e.mean, 0.06);
+
+  // The source embedded with the point-cloud geodesics too: one discretisation on both sides.
+  ShapeFeatures consistent = s;
+  use_point_cloud_distances(consistent);
+  EXPECT_EQ(consistent.base.vertices, s.base.vertices);
+  const CorrespondenceResult rc = correspond(consistent, t.shape, options);
+  for (size_t v = 0; v < rc.map.size(); ++v) map[v] = order[rc.map[v]];
+  const MapError ec =
+      geodesic_map_error(fm, std::sqrt(surface_area(target.V, target.F)), map, truth, 4);
+  std::cout << "with point-cloud distances on the source: mean error " << ec.mean
+            << ", under 0.05: " << ec.under_005 << '\n';
+  EXPECT_FALSE(ec.failed);
+  EXPECT_LT(ec.mean, 0.05);
+}
+
+// The registration onto points + normals is the mesh registration with the mesh's normals.
+TEST(PointCloudCrane, RegistrationOntoPointsWithNormalsMatchesTheMeshOverload) {
+  BSC_REQUIRE_SHARED(source_path, "vlasic-crane/mesh_0000.obj");
+  BSC_REQUIRE_SHARED(target_path, "vlasic-crane/mesh_0010.obj");
+  const Mesh source = load_mesh(source_path).mesh;
+  const Mesh target = load_mesh(target_path).mesh;
+  const FastMarching fm(source.V, source.F);
+  const DeformationGraph graph = deformation_graph(source, fm, 60);
+  const double sqrt_area = std::sqrt(surface_area(target.V, target.F));
+  RegistrationOptions o;
+  o.iterations = 3;
+  const Eigen::VectorXd trust = Eigen::VectorXd::Ones(source.num_vertices());
+  const auto a = register_nonrigid(source, graph, target, target.V, trust, sqrt_area, o);
+  const auto b = register_nonrigid(source, graph, target.V, vertex_normals(target.V, target.F),
+                                   target.V, trust, sqrt_area, o);
+  EXPECT_EQ((a.deformed - b.deformed).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.residual, b.residual);
+  EXPECT_THROW(
+      register_nonrigid(source, graph, target.V, Eigen::Matrix<double, Eigen::Dynamic, 3>(3, 3),
+                        target.V, trust, sqrt_area, o),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -36,7 +36,8 @@ TEST(PointCloudOperators, SymmetricPositiveSemidefiniteWithTheSurfaceArea) {
   const Built b = build(test::random_sphere_points(3000, 4));
   const SparseMatrix& L = b.ops.L;
   EXPECT_LT((SparseMatrix(L.transpose()) - L).norm(), 1e-12 * L.norm());
-  EXPECT_LT((L * Eigen::VectorXd::Ones(L.rows())).cwiseAbs().maxCoeff(), 1e-10 * L.diagonal().maxCoeff());
+  EXPECT_LT((L * Eigen::VectorXd::Ones(L.rows())).cwiseAbs().maxCoeff(),
+            1e-10 * L.diagonal().maxCoeff());
   EXPECT_GT(b.ops.mass.minCoeff(), 0);
   // The soup's weights share area where fans disagree instead of counting it twice.
   EXPECT_NEAR(b.ops.area, 4 * std::numbers::pi, 0.01 * 4 * std::numbers::pi);
@@ -62,8 +63,8 @@ void expect_sphere_spectrum(const Vertices& P, double tolerance, const char* nam
     const double exact = l * (l + 1.0);
     for (int m = 0; m < 2 * l + 1; ++m, ++index) {
       const double err = std::abs(spectrum.values[index] - exact) / exact;
-      EXPECT_LT(err, tolerance) << name << ": eigenvalue " << index << " = " << spectrum.values[index]
-                                << ", l(l+1) = " << exact;
+      EXPECT_LT(err, tolerance) << name << ": eigenvalue " << index << " = "
+                                << spectrum.values[index] << ", l(l+1) = " << exact;
     }
   }
   // Multiplicities: the 9 eigenvalues of l = 4 are followed by l = 5's (30), not a tenth.
@@ -125,7 +126,8 @@ TEST(PointCloudGradient, ExactOnLinearFieldsAndTangentOnASphere) {
   const Vertices P = test::random_plane_points(1500, 3);
   const Built b = build(P);
   const auto G = point_cloud_gradient_operator(b.cloud, b.rings);
-  const Eigen::VectorXd u = 2.0 * P.col(0) - 3.0 * P.col(1) + Eigen::VectorXd::Constant(P.rows(), 1.0);
+  const Eigen::VectorXd u =
+      2.0 * P.col(0) - 3.0 * P.col(1) + Eigen::VectorXd::Constant(P.rows(), 1.0);
   const auto g = point_cloud_gradients(G, u);
   for (int i = 0; i < P.rows(); ++i) {
     ASSERT_NEAR(g(i, 0), 2.0, 1e-9) << i;

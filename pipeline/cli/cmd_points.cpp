@@ -22,7 +22,8 @@ namespace {
 
 void append_number(std::string& out, double value) {
   char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
   out.append(buffer, result.ptr);
 }
 
@@ -62,15 +63,15 @@ int points_command(const PointsOptions& o) {
   std::cout << o.file << '\n'
             << "  points             " << n << '\n'
             << "  neighbours k       " << cloud.knn.k << '\n'
-            << "  outward normals    " << std::setprecision(4) << 100 * outward_fraction(cloud.P, cloud.normals)
-            << " % (away from the centroid)\n"
+            << "  outward normals    " << std::setprecision(4)
+            << 100 * outward_fraction(cloud.P, cloud.normals) << " % (away from the centroid)\n"
             << "  closed rings       " << closed << " (" << 100.0 * closed / n << " %), mean size "
             << static_cast<double>(rings.neighbors.size()) / n << '\n'
             << "  ring triangles     " << soup.num_faces() << '\n'
-            << "  ring mesh          " << s.faces << " faces, " << s.covered_points << " points covered, "
-            << s.boundary_edges << " boundary edges, " << s.non_manifold_edges << " non-manifold, "
-            << s.misoriented_edges << " misoriented, " << s.components << " components, chi "
-            << s.euler_characteristic << '\n';
+            << "  ring mesh          " << s.faces << " faces, " << s.covered_points
+            << " points covered, " << s.boundary_edges << " boundary edges, "
+            << s.non_manifold_edges << " non-manifold, " << s.misoriented_edges << " misoriented, "
+            << s.components << " components, chi " << s.euler_characteristic << '\n';
   if (!o.rings.empty()) {
     std::string text;
     for (int i = 0; i < n; ++i) {
@@ -115,14 +116,17 @@ void add_points_command(CLI::App& app, CommandRun& run) {
   auto* cmd = app.add_subcommand(
       "points", "Normals, one-rings, ring mesh and SIHKS of a point set (a target without faces)");
   auto opts = std::make_shared<PointsOptions>();
-  cmd->add_option("FILE", opts->file, "Point set (.xyz) or, with --as-points, any mesh file")->required();
+  cmd->add_option("FILE", opts->file, "Point set (.xyz) or, with --as-points, any mesh file")
+      ->required();
   cmd->add_flag("--as-points", opts->as_points, "Take a mesh file's vertices and drop its faces");
   cmd->add_option("--out-rings", opts->rings,
                   "Text file: line i is point i's ring, 'closed' or 'open' then its neighbours "
                   "(0-based) counter-clockwise about the outward normal");
   cmd->add_option("--out-mesh", opts->mesh, "OBJ of the mesh reconstructed from the rings");
-  cmd->add_option("--out-normals", opts->normals, "Text file: line i is 'x y z nx ny nz' of point i");
-  cmd->add_option("--sihks", opts->sihks, "Text file: line i is point i's scale-invariant heat kernel signature");
+  cmd->add_option("--out-normals", opts->normals,
+                  "Text file: line i is 'x y z nx ny nz' of point i");
+  cmd->add_option("--sihks", opts->sihks,
+                  "Text file: line i is point i's scale-invariant heat kernel signature");
   cmd->add_option("--eigenpairs", opts->eigenpairs, "Laplace-Beltrami eigenpairs for --sihks")
       ->check(CLI::Range(2, 2000))
       ->capture_default_str();
