@@ -216,6 +216,81 @@ Faces ring_mesh(const RingTriangles& triangles, const Vertices& P, bool complete
   return F;
 }
 
+RingTriangles without_shortcuts(const RingTriangles& soup, const Faces& mesh, int num_points,
+                                int max_hops) {
+  const VertexAdjacency adjacency = vertex_adjacency(num_points, mesh);
+  // Breadth-first search from a, at most max_hops deep: is b reached?
+  std::vector<int> depth(num_points, -1), frontier, next, touched;
+  auto near = [&](int a, int b) {
+    for (int v : touched) depth[v] = -1;
+    touched.assign(1, a);
+    frontier.assign(1, a);
+    depth[a] = 0;
+    for (int d = 1; d <= max_hops && !frontier.empty(); ++d) {
+      next.clear();
+      for (int v : frontier)
+        for (int e = adjacency.offsets[v]; e < adjacency.offsets[v + 1]; ++e) {
+          const int u = adjacency.neighbors[e];
+          if (depth[u] >= 0) continue;
+          if (u == b) return true;
+          depth[u] = d;
+          touched.push_back(u);
+          next.push_back(u);
+        }
+      frontier.swap(next);
+    }
+    return false;
+  };
+  std::vector<char> kept(soup.num_faces(), 0);
+  for (int f = 0; f < soup.num_faces(); ++f) {
+    bool ok = true;
+    for (int k = 0; k < 3 && ok; ++k) ok = near(soup.faces(f, k), soup.faces(f, (k + 1) % 3));
+    kept[f] = ok;
+  }
+  // (a) Points left with less than half their triangles get them all back.
+  std::vector<int> before(num_points, 0), after(num_points, 0);
+  for (int f = 0; f < soup.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      ++before[soup.faces(f, k)];
+      after[soup.faces(f, k)] += kept[f];
+    }
+  std::vector<char> restore(soup.num_faces(), 0);
+  for (int f = 0; f < soup.num_faces(); ++f)
+    for (int k = 0; k < 3 && !kept[f]; ++k) {
+      const int v = soup.faces(f, k);
+      if (after[v] < std::max(3, (before[v] + 1) / 2)) restore[f] = 1;
+    }
+  for (int f = 0; f < soup.num_faces(); ++f) kept[f] = kept[f] || restore[f];
+  // (b) Points cut off from the main piece get their triangles back too.
+  auto kept_faces = [&] {
+    std::vector<int> keep;
+    for (int f = 0; f < soup.num_faces(); ++f)
+      if (kept[f]) keep.push_back(f);
+    return keep;
+  };
+  std::vector<int> keep = kept_faces();
+  Faces pruned(keep.size(), 3);
+  for (size_t r = 0; r < keep.size(); ++r) pruned.row(r) = soup.faces.row(keep[r]);
+  std::vector<int> label;
+  connected_components(num_points, pruned, label);
+  std::vector<int> size(num_points, 0);
+  for (int v = 0; v < num_points; ++v) ++size[label[v]];
+  const int main_piece =
+      static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  for (int f = 0; f < soup.num_faces(); ++f)
+    for (int k = 0; k < 3 && !kept[f]; ++k)
+      if (label[soup.faces(f, k)] != main_piece) kept[f] = 1;
+  keep = kept_faces();
+  RingTriangles out;
+  out.faces.resize(keep.size(), 3);
+  for (size_t r = 0; r < keep.size(); ++r) {
+    out.faces.row(r) = soup.faces.row(keep[r]);
+    out.multiplicity.push_back(soup.multiplicity[keep[r]]);
+    out.agreeing.push_back(soup.agreeing[keep[r]]);
+  }
+  return out;
+}
+
 RingMeshStats ring_mesh_stats(int num_points, const Faces& F) {
   RingMeshStats s;
   s.faces = static_cast<int>(F.rows());

@@ -56,6 +56,21 @@ RingTriangles ring_triangles(const OneRings& rings);
 // vertices nor complete (see ring_mesh_stats).
 Faces ring_mesh(const RingTriangles& triangles, const Vertices& P, bool complete = true);
 
+// The soup without (most) shortcuts. Where two parts of a capture touch or interpenetrate
+// (thighs, a hand on a hip) points of both lie in one tangent plane and the fans there mix
+// the parts: a triangle across the contact is a shortcut for geodesics and heat flow. The
+// ring mesh keeps one sheet per vertex, so on it such points stay far apart, while the
+// benign alternatives of the soup (the other diagonal of a quad the fans split both ways)
+// are 2 edges apart. So a triangle with an edge between points more than `max_hops` edges
+// apart on `mesh` is dropped, except (a) at a point that would keep less than half its
+// triangles (or fewer than 3): a weakly attached point holds heat long and stands out as a
+// spurious SIHKS maximum, which misleads the base points more than a shortcut misleads the
+// distances (measured on the crane; re-triangulating such points on their own sheet instead
+// gave better geodesics but worse maps); (b) at points cut off from the main piece: every
+// point must stay reachable.
+RingTriangles without_shortcuts(const RingTriangles& soup, const Faces& mesh, int num_points,
+                                int max_hops = 3);
+
 struct RingMeshStats {
   int faces = 0;
   int covered_points = 0;        // points in at least one face

@@ -40,6 +40,10 @@ struct PointCloudOptions {
   // through the centre: curvature the sampling cannot resolve anyway. The test uses no
   // normal orientation, so a misoriented normal costs nothing here.
   double ring_max_elevation = 45.0;
+  // The operators drop ring triangles across touching parts: those with an edge between
+  // points more than this many edges apart on the ring mesh (one_rings.h
+  // without_shortcuts); 0 keeps them all.
+  int shortcut_hops = 3;
 };
 
 // k for a set of n points (the point itself not counted).

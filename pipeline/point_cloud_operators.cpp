@@ -9,7 +9,9 @@ namespace bsc {
 MeshOperators point_cloud_operators(const PointCloud& cloud, const OneRings& rings,
                                     const OperatorOptions& options) {
   const int n = cloud.num_points();
-  const RingTriangles soup = ring_triangles(rings);
+  RingTriangles soup = ring_triangles(rings);
+  if (cloud.options.shortcut_hops > 0)
+    soup = without_shortcuts(soup, ring_mesh(soup, cloud.P), n, cloud.options.shortcut_hops);
   const EdgeLengths lengths = mollified_edge_lengths(cloud.P, soup.faces, options.laplacian);
   // Each triangle listed once per fan that holds it, then everything divided by 3: the
   // weighted sum with weights multiplicity / 3, by the mesh code itself.

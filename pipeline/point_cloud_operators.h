@@ -12,6 +12,7 @@
 // fans look like; the weights make overlapping alternatives (where neighbouring fans
 // disagree) share the area instead of counting it twice.
 //
+// Most triangles across touching parts are dropped first (one_rings.h without_shortcuts).
 // The soup is kept in MeshOperators::faces / lengths with face_weights, so the heat method
 // takes gradients and divergence on the same triangles L was built from. The intrinsic
 // Delaunay option does not apply (the soup is not a manifold); the fans are Delaunay in the

@@ -10,6 +10,8 @@
 #include "correspondence.h"
 #include "correspondence_eval.h"
 #include "geodesics.h"
+#include "one_rings.h"
+#include "operators.h"
 #include "point_cloud_operators.h"
 #include "point_samples.h"
 #include "point_set_features.h"
@@ -62,6 +64,43 @@ TEST(PointCloudCrane, SihksAgreesWithTheMeshAtCorrespondingPoints) {
   EXPECT_LT(median, 0.02);
   EXPECT_LT(p90, 0.1);
   EXPECT_LT(true_sum, 0.25 * random_sum);
+}
+
+// Frame 130: the legs touch (the captured surfaces even interpenetrate), so the fans of
+// points there mix both legs, and heat geodesics on the point-cloud operators take the
+// shortcut. Sources: the mesh's base points in this frame (head, hands, feet). Dropping the
+// triangles across the contact (without_shortcuts) must repair most of the damage; the foot
+// (4190) stays shortcut through points the weak-point rule keeps (see one_rings.h).
+TEST(PointCloudCrane, GeodesicsMostlyAvoidShortcutsAcrossTouchingLegs) {
+  BSC_REQUIRE_SHARED(path, "vlasic-crane/mesh_0130.obj");
+  const Mesh mesh = load_mesh(path).mesh;
+  const FastMarching fm(mesh.V, mesh.F);
+  const std::vector<int> sources = {4316, 4190, 101, 36, 9258};
+  int off[2] = {0, 0}, counted = 0;
+  for (const int pruned : {0, 1}) {
+    PointCloudOptions o;
+    o.shortcut_hops = pruned ? 3 : 0;
+    const PointCloud cloud = point_cloud(mesh.V, o);
+    auto ops =
+        std::make_shared<const MeshOperators>(point_cloud_operators(cloud, one_rings(cloud)));
+    const HeatGeodesicSolver heat(mesh.V, ops->faces, ops);
+    const Eigen::MatrixXd d = heat.distances(sources);
+    for (size_t s = 0; s < sources.size(); ++s) {
+      const Eigen::VectorXd exact = fm.distance({sources[s]});
+      int source_off = 0;
+      for (int i = 0; i < mesh.num_vertices(); ++i) {
+        if (exact[i] < 0.1) continue;
+        counted += pruned;
+        source_off += std::abs(d(i, s) - exact[i]) > 0.1 * exact[i];
+      }
+      off[pruned] += source_off;
+      std::cout << (pruned ? "pruned" : "kept") << " shortcuts, source " << sources[s] << ": "
+                << source_off << " points off by > 10 %\n";
+    }
+  }
+  // Measured: 10681 without pruning, 7094 with it, of 49k.
+  EXPECT_GT(off[0], counted / 6) << "the legs no longer touch in this frame?";
+  EXPECT_LT(off[1], 0.75 * off[0]);
 }
 
 // Mesh source (frame 0) to a point-set target (frame 100 as half its points, shuffled),
