@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "errors.h"
+#include "skeleton.h"
 
 namespace bsc {
 namespace {
@@ -15,17 +16,20 @@ nlohmann::json rows_json(const Vertices& P) {
 
 }  // namespace
 
-nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames) {
+nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
+                              const std::vector<Vertices>* positions) {
   nlohmann::ordered_json j;
   auto& joints = j["joints"] = nlohmann::ordered_json::array();
   for (const auto& joint : source.skeleton.joints) joints.push_back({{"name", joint.name}, {"parent", joint.parent}});
   j["source"] = rows_json(source.skeleton.positions());
+  j["source_file"] = source.file;
   auto& list = j["frames"] = nlohmann::ordered_json::array();
-  for (const auto& f : frames) {
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const auto& f = frames[k];
     if (!f || !f->ok()) continue;
     nlohmann::ordered_json e;
     e["file"] = f->file;
-    e["positions"] = rows_json(f->joints);
+    e["positions"] = rows_json(positions && (*positions)[k].rows() ? (*positions)[k] : f->joints);
     list.push_back(e);
   }
   return nlohmann::json(j);
@@ -53,9 +57,13 @@ SkeletonSequence read_skeletons_json(const std::filesystem::path& path) {
   try {
     for (const auto& joint : j.at("joints")) {
       s.names.push_back(joint.at("name").get<std::string>());
-      s.parents.push_back(joint.at("parent").get<int>());
+      const auto& parent = joint.at("parent");
+      if (!parent.is_number_integer() || parent.get<long long>() < -1 || parent.get<long long>() > 1'000'000)
+        throw InputError(path.string(), "a joint's \"parent\" is not a joint index");
+      s.parents.push_back(parent.get<int>());
     }
     s.source = read_rows(j.at("source"), s.names.size());
+    if (j.contains("source_file")) s.source_file = j["source_file"].get<std::string>();
     for (const auto& f : j.at("frames")) {
       s.files.push_back(f.at("file").get<std::string>());
       s.frames.push_back(read_rows(f.at("positions"), s.names.size()));
@@ -63,6 +71,8 @@ SkeletonSequence read_skeletons_json(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path.string(), std::string("not a skeletons.json file: ") + e.what());
   }
+  // Readers index parents: a bad hierarchy is refused here, not met later.
+  if (auto problem = validate_hierarchy(s.parents); !problem.empty()) throw InputError(path.string(), problem);
   return s;
 }
 
