@@ -5,6 +5,7 @@
 
 #include "errors.h"
 #include "bone_transforms.h"
+#include "point_set_target.h"
 #include "source_skeleton.h"
 #include "winding_number.h"
 
@@ -102,8 +103,9 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   frame.joints = transfer_joints(source.joint_groups, frame.map, frame.mesh.V, options.transfer);
   frame.global = bone_transforms(source.skeleton, source.mesh.V, frame.aligned, source.bone_region, frame.joints);
   frame.timings_ms["transfer"] = elapsed_ms(t);
-  if (frame.mesh.num_faces() > 0) {
-    const Eigen::VectorXd winding = winding_numbers(frame.mesh.V, frame.mesh.F, frame.joints, 1);
+  const Mesh& surface = frame.surface ? *frame.surface : frame.mesh;
+  if (surface.num_faces() > 0) {
+    const Eigen::VectorXd winding = winding_numbers(surface.V, surface.F, frame.joints, 1);
     int inside = 0;
     for (Eigen::Index j = 0; j < winding.size(); ++j) inside += is_inside(winding[j]);
     frame.quality["inside_fraction"] = static_cast<double>(inside) / std::max<Eigen::Index>(1, winding.size());
@@ -117,6 +119,15 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   const double diagonal = bounding_box(source.mesh.V).diagonal();
   frame.quality["skinning_fit_rmse"] =
       std::sqrt((skinned - frame.aligned).squaredNorm() / std::max<Eigen::Index>(1, skinned.rows())) / diagonal;
+}
+
+// The source's features for point-set targets, made once (by whichever frame comes first).
+const ShapeFeatures& point_set_source_features(const SourceResult& source) {
+  auto& lazy = *source.point_set_source;
+  std::call_once(lazy.once, [&] {
+    lazy.features = std::make_shared<const ShapeFeatures>(source_features_for_point_sets(*source.features));
+  });
+  return *lazy.features;
 }
 
 std::shared_ptr<FrameResult> new_frame(int index, const std::string& file, Mesh target) {
@@ -139,9 +150,14 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
   }
   try {
     const auto start = std::chrono::steady_clock::now();
-    const ShapeFeatures features = shape_features(frame->mesh, options.correspondence, false, &cancel);
+    const ShapeFeatures features = target_features(frame->mesh, options.correspondence, &cancel);
     for (const auto& [stage, ms] : features.timings_ms) frame->timings_ms["features: " + stage] = ms;
-    CorrespondenceResult r = correspond(*source.features, features, options.correspondence, &cancel);
+    const ShapeFeatures* source_features = source.features.get();
+    if (frame->mesh.is_point_set()) {
+      frame->surface = std::make_shared<const Mesh>(features.mesh);
+      source_features = &point_set_source_features(source);
+    }
+    CorrespondenceResult r = correspond(*source_features, features, options.correspondence, &cancel);
     frame->symmetry = r.mirrored_intrinsic_best ? "intrinsic best rejected (mirror)" : "intrinsic best kept";
     cancel.throw_if_cancelled();
     finish_frame(source, *frame, std::move(r), options);
@@ -158,10 +174,15 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source, const
                                                const FrameResult& frame_in, const JobOptions& options,
                                                const CancelToken& cancel) {
   auto frame = new_frame(frame_in.index, frame_in.file, frame_in.mesh);
+  frame->surface = frame_in.surface;
   try {
     const auto start = std::chrono::steady_clock::now();
+    const bool point_set = frame->mesh.is_point_set();
+    if (point_set && !frame->surface) frame->surface = std::make_shared<const Mesh>(point_set_surface(frame->mesh.V));
     CorrespondenceResult r =
-        correspond_from_prior(*source.features, frame->mesh, neighbour.aligned, options.correspondence, &cancel);
+        correspond_from_prior(point_set ? point_set_source_features(source) : *source.features,
+                              point_set ? *frame->surface : frame->mesh, neighbour.aligned,
+                              options.correspondence, &cancel);
     r.confidence = neighbour.symmetry_confidence;
     frame->symmetry = "from neighbouring frame " + std::to_string(neighbour.index);
     finish_frame(source, *frame, std::move(r), options);
@@ -189,7 +210,7 @@ Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<c
     if (options.refine_rig) {
       RigFitFrame frame;
       frame.targets = f->aligned;
-      frame.surface = f->mesh.num_faces() > 0 ? &f->mesh : nullptr;
+      frame.surface = f->surface ? f->surface.get() : f->mesh.num_faces() > 0 ? &f->mesh : nullptr;
       frame.joints = f->joints;
       frame.global = f->global;
       fit.push_back(std::move(frame));

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct JobOptions {
   double fps = 30.0;
   std::string source_skeleton_file;  // given skeleton instead of extraction (may be empty)
   LoadOptions load;
+  // Frames (run_rig_job) are read as point sets: a mesh's faces are dropped. Frames without
+  // faces are point sets anyway; the source always stays a mesh.
+  bool frames_as_points = false;
   CorrespondenceOptions correspondence;
   TransferOptions transfer;
   SkinningOptions skinning;
@@ -67,6 +71,13 @@ struct SourceResult {
   std::vector<int> bone_region;         // each vertex's driving joint (skinning.h bone_regions)
   std::vector<int> base_points;         // vertex indices
   std::shared_ptr<const ShapeFeatures> features;  // what correspondence needs of the source
+  // `features` as point-set targets need them (point_set_target.h
+  // source_features_for_point_sets): made by the first point-set frame, shared by all.
+  struct LazyFeatures {
+    std::once_flag once;
+    std::shared_ptr<const ShapeFeatures> features;
+  };
+  std::shared_ptr<LazyFeatures> point_set_source = std::make_shared<LazyFeatures>();
   // Named per-vertex scalar fields for display (e.g. "sihks", "weights:<joint>").
   std::map<std::string, Eigen::VectorXf> fields;
   std::map<std::string, double> timings_ms;
@@ -76,7 +87,10 @@ struct SourceResult {
 struct FrameResult {
   int index = 0;                        // position in the input sequence
   std::string file;
-  Mesh mesh;
+  Mesh mesh;                            // a point set (no faces) for a point-set target
+  // A point-set target's surface: the points with the mesh reconstructed from their
+  // one-rings (for closest-point fits and inside tests); null for a mesh target.
+  std::shared_ptr<const Mesh> surface;
   std::string error;                    // set when this frame was skipped
   std::vector<int> map;                 // source vertex -> target vertex
   Vertices aligned;                     // each source vertex's position on the target
@@ -95,8 +109,8 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
                                                    const CancelToken& cancel,
                                                    const ProgressCallback& progress = {});
 
-// Correspondence, transfer and bone transforms of one target mesh. Never throws for a bad
-// frame: the problem goes into FrameResult::error.
+// Correspondence, transfer and bone transforms of one target, a mesh or a point set (no
+// faces). Never throws for a bad frame: the problem goes into FrameResult::error.
 std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index, const std::string& file,
                                                  Mesh target, const JobOptions& options, const CancelToken& cancel);
 

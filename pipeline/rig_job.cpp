@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "gltf_export.h"
 #include "metrics.h"
+#include "point_set_target.h"
 #include "rig_outputs.h"
 #include "temporal_consistency.h"
 #include "winding_number.h"
@@ -43,6 +44,7 @@ nlohmann::ordered_json report_json(const SourceResult& source, const std::vector
       continue;
     }
     e["vertices"] = f->mesh.num_vertices();
+    if (f->mesh.is_point_set()) e["point_set"] = true;
     e["symmetry"] = f->symmetry;
     e["symmetry_confidence"] = f->symmetry_confidence;
     e["timings_ms"] = f->timings_ms;
@@ -94,7 +96,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
     frame->index = i;
     frame->file = input.frames[i].string();
     try {
-      frame->mesh = load_mesh(input.frames[i], options.load).mesh;
+      frame->mesh = load_target(input.frames[i], options.load, options.frames_as_points).mesh;
     } catch (const InputError& e) {
       frame->error = e.what();
     }
@@ -187,7 +189,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
     const auto cv = bone_length_variation(source->skeleton.parents(), written);
     std::vector<double> inside(written.size(), 0.0);
     parallel_for(static_cast<int>(written.size()), options.threads, [&](int w) {
-      const auto& mesh = frames[written_frame[w]]->mesh;
+      const FrameResult& frame = *frames[written_frame[w]];
+      const Mesh& mesh = frame.surface ? *frame.surface : frame.mesh;
       if (mesh.num_faces() == 0) return;
       const Eigen::VectorXd wn = winding_numbers(mesh.V, mesh.F, written[w], 1);
       for (Eigen::Index j = 0; j < wn.size(); ++j) inside[w] += is_inside(wn[j]) / static_cast<double>(wn.size());

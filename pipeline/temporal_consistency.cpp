@@ -10,13 +10,14 @@ namespace bsc {
 
 double placement_jump(const FrameResult& a, const FrameResult& b) {
   const Eigen::Index n = std::min(a.aligned.rows(), b.aligned.rows());
-  if (n == 0 || b.mesh.num_faces() == 0) return 0.0;
+  const Mesh& surface = b.surface ? *b.surface : b.mesh;  // a point set's ring mesh
+  if (n == 0 || surface.num_faces() == 0) return 0.0;
   std::vector<double> d(n);
   for (Eigen::Index i = 0; i < n; ++i) d[i] = (a.aligned.row(i) - b.aligned.row(i)).norm();
   // The upper quartile: a single limb swapped (a quarter of the body) must show.
   const Eigen::Index q = (3 * n) / 4;
   std::nth_element(d.begin(), d.begin() + q, d.end());
-  return d[q] / std::sqrt(surface_area(b.mesh.V, b.mesh.F));
+  return d[q] / std::sqrt(surface_area(surface.V, surface.F));
 }
 
 std::vector<int> repair_temporal_consistency(const SourceResult& source,

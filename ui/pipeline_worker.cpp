@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "errors.h"
+#include "point_set_target.h"
 
 namespace bsc::viewer {
 namespace {
@@ -254,7 +255,9 @@ void PipelineWorker::process_one(const RunRequest& request, const SourceResult& 
   }
   std::shared_ptr<const FrameResult> result;
   try {
-    LoadedMesh loaded = load_mesh(file, request.frame_load);
+    const bool points_allowed = request.frame_load.allow_point_set || request.job.frames_as_points;
+    LoadedMesh loaded = points_allowed ? load_target(file, request.frame_load, request.job.frames_as_points)
+                                       : load_mesh(file, request.frame_load);
     result = process_frame(source, index, file, std::move(loaded.mesh), request.job, cancel);
   } catch (const Cancelled&) {
     std::lock_guard lock(mutex_);

@@ -21,6 +21,7 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
       ->check(CLI::ExistingFile);
   app.add_option("--threads", o.threads, "Frame workers (0: every core but one)")
       ->check(CLI::Range(0, 256));
+  app.add_flag("--as-points", o.as_points, "Read the frames as point sets (their faces dropped)");
   app.add_flag("--headless", o.headless, "No window: render off-screen (EGL, else OSMesa)");
   app.add_option("--headless-api", o.headless_api, "Force the headless OpenGL: auto, egl, osmesa")
       ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
@@ -103,6 +104,7 @@ RunRequest resolve_run_request(const ViewerOptions& o, const std::string& execut
                              std::to_string(request.frames.size()) + " frames)");
   request.source = source;
   request.job.threads = o.threads;
+  request.job.frames_as_points = o.as_points;
   request.job.source_skeleton_file = o.skeleton;
   request.first_frame = o.frame;
   return request;

@@ -172,6 +172,9 @@ void Viewer::draw_pipeline_panel() {
   ImGui::TextDisabled("Frame options (re-run frames only)");
   rerun |= ImGui::Checkbox("point-set targets", &request_.frame_load.allow_point_set);
   ImGui::SameLine();
+  rerun |= ImGui::Checkbox("frames as points", &request_.job.frames_as_points);
+  help_marker("Point-set targets: frames without faces; as points: every frame's faces dropped.");
+  ImGui::SameLine();
   ImGui::SetNextItemWidth(70.0f);
   ImGui::SliderInt("threads", &request_.job.threads, 0, std::max(1, resolve_thread_count(0)));
   help_marker("Frame workers; 0: every core but one. Applies at the next run.");

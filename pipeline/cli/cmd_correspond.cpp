@@ -13,6 +13,7 @@
 #include "correspondence.h"
 #include "correspondence_eval.h"
 #include "errors.h"
+#include "point_set_target.h"
 #include "sequence.h"
 #include "validation.h"
 
@@ -36,23 +37,31 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
   struct Options {
     std::string source, target, out;
     bool json = false;
+    bool as_points = false;
     long long max_vertices = kDefaultMaxVertices;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("SOURCE", o->source, "Source mesh")->required();
-  cmd->add_option("TARGET", o->target, "Target mesh")->required();
+  cmd->add_option("TARGET", o->target, "Target mesh or point set (a file with vertices and no faces)")->required();
   cmd->add_option("--out", o->out, "Map file: line i holds the target vertex of source vertex i")->required();
   cmd->add_flag("--json", o->json, "Print per-stage timings, base points and the symmetry decision as JSON");
+  cmd->add_flag("--as-points", o->as_points, "Use the target's vertices as a point set (its faces dropped)");
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
       LoadOptions load;
       load.max_vertices = o->max_vertices;
-      const LoadedMesh s = load_mesh(o->source, load), t = load_mesh(o->target, load);
+      const LoadedMesh s = load_mesh(o->source, load), t = load_target(o->target, load, o->as_points);
       CorrespondenceOptions options;
       auto& cancel = interrupt_token();
-      const ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);
-      const ShapeFeatures ft = shape_features(t.mesh, options, false, &cancel);
+      ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);
+      ShapeFeatures ft;
+      try {
+        ft = target_features(t.mesh, options, &cancel);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(o->target, e.what());  // a point set spanning no surface
+      }
+      if (t.mesh.is_point_set()) fs = source_features_for_point_sets(fs);
       const CorrespondenceResult r = correspond(fs, ft, options, &cancel);
       // Lines follow the source file's numbering; vertices the loader dropped get -1.
       int file_vertices = 0;

@@ -3,6 +3,8 @@
 // method): mean geodesic error / sqrt(area), fractions under 0.05 / 0.10 / 0.25, failed frames.
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <numeric>
 #include <iomanip>
 #include <iostream>
@@ -16,6 +18,7 @@
 #include "correspondence_eval.h"
 #include "errors.h"
 #include "geodesics.h"
+#include "point_set_target.h"
 #include "sequence.h"
 #include "validation.h"
 
@@ -32,6 +35,7 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
     int stride = 1;
     bool json = false;
     bool keep_order = false;
+    bool as_points = false;
     std::string errors_out;
   };
   auto o = std::make_shared<Options>();
@@ -42,13 +46,16 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--errors-out", o->errors_out, "Write the worst frame's per-vertex error (one line per vertex) here");
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_flag("--keep-order", o->keep_order, "Keep the targets in the given order");
+  cmd->add_flag("--as-points", o->as_points,
+                "Correspond to the targets' vertices as point sets (faces dropped); errors still measured on the meshes");
   cmd->callback([&run, o] {
     run = [o] {
       auto files = expand_sequence(o->targets, o->keep_order);
       const LoadedMesh s = load_mesh(o->source);
       CorrespondenceOptions options;
       auto& cancel = interrupt_token();
-      const ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);
+      const ShapeFeatures fs_mesh = shape_features(s.mesh, options, true, &cancel);
+      const ShapeFeatures fs = o->as_points ? source_features_for_point_sets(fs_mesh) : fs_mesh;
       struct Row {
         std::string file;
         MapError error;
@@ -67,12 +74,19 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
           const LoadedMesh t = load_mesh(files[i]);
           if (t.mesh.num_vertices() != s.mesh.num_vertices())
             throw InputError(files[i].string(), "has a different vertex count: the identity is not a ground truth");
-          const ShapeFeatures ft = shape_features(t.mesh, options, false, &cancel);
+          Mesh points;
+          points.V = t.mesh.V;
+          const ShapeFeatures ft = target_features(o->as_points ? points : t.mesh, options, &cancel);
           rows[i].result = correspond(fs, ft, options, &cancel);
           rows[i].ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
           std::vector<int> truth(s.mesh.num_vertices());
           std::iota(truth.begin(), truth.end(), 0);
-          rows[i].error = geodesic_map_error(*ft.fast_marching, ft.sqrt_area, rows[i].result.map, truth, o->stride);
+          // Errors on the target mesh's own geodesics, whatever the correspondence used.
+          std::unique_ptr<FastMarching> mesh_geodesics;
+          if (o->as_points) mesh_geodesics = std::make_unique<FastMarching>(t.mesh.V, t.mesh.F);
+          const double sqrt_area = o->as_points ? std::sqrt(surface_area(t.mesh.V, t.mesh.F)) : ft.sqrt_area;
+          rows[i].error = geodesic_map_error(mesh_geodesics ? *mesh_geodesics : *ft.fast_marching, sqrt_area,
+                                             rows[i].result.map, truth, o->stride);
         } catch (const InputError& e) {
           rows[i].problem = e.what();
         }

@@ -20,12 +20,13 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
     double fps = 30.0;
     int threads = 0;
     bool keep_order = false;
+    bool as_points = false;
     bool quiet = false;
     long long max_vertices = kDefaultMaxVertices;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")->required();
-  cmd->add_option("--frames", o->frames, "Frames: a directory, a glob or a list of files (natural order)")
+  cmd->add_option("--frames", o->frames, "Frames (meshes or point sets): a directory, a glob or a list of files (natural order)")
       ->required()
       ->expected(1, -1);
   cmd->add_option("--out", o->out, "Output directory (created if needed)")->required();
@@ -34,6 +35,8 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--fps", o->fps, "Frames per second of the animation")->check(CLI::PositiveNumber);
   cmd->add_option("--threads", o->threads, "Worker threads (0: every core)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--keep-order", o->keep_order, "Keep --frames in the given order instead of natural order");
+  cmd->add_flag("--as-points", o->as_points,
+                "Read the frames as point sets (their faces dropped); frames without faces are point sets anyway");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
@@ -43,6 +46,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       options.fps = o->fps;
       options.source_skeleton_file = o->source_skeleton;
       options.load.max_vertices = o->max_vertices;
+      options.frames_as_points = o->as_points;
       RigJobInput input;
       input.source = o->source;
       input.frames = expand_sequence(o->frames, o->keep_order);
