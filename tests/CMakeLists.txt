@@ -58,8 +58,9 @@ foreach(source ${BSC_TEST_SOURCES})
   endif()
   # "slow": too slow under the sanitizers for CI (scripts/test.sh runs them in the release
   # pass only): repeated full runs of the job (faults), many shapes through every stage,
-  # the viewer started once per bad file.
-  if(name MATCHES "faults" OR name STREQUAL "test_bad_input_shapes" OR name STREQUAL "test_bad_input_viewer")
+  # the viewer started once per bad file, the rig job on point sets and on meshes.
+  if(name MATCHES "faults" OR name STREQUAL "test_bad_input_shapes" OR name STREQUAL "test_bad_input_viewer"
+     OR name STREQUAL "test_point_set_rig")
     list(APPEND labels slow)
   endif()
   if(NOT labels STREQUAL "unit")

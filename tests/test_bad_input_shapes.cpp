@@ -126,22 +126,31 @@ TEST(BadInputShapes, RepairableFilesAreRepairedAndReported) {
   EXPECT_TRUE(test::contains_text(notes, "removed")) << notes;
 }
 
-TEST(BadInputShapes, PointCloudsAreRefusedAsSourcesAndFrames) {
+// Point sets are targets (point_set_target.h), never sources; a point-set target needs
+// enough points for its one-rings and spectrum.
+TEST(BadInputShapes, PointCloudsAreRefusedAsSourcesAndTooSmallAsFrames) {
   test::TempDir dir;
   const Mesh sphere = test::icosphere(2);
-  const auto cloud = dir / "cloud.xyz";
+  const auto cloud = dir / "cloud.xyz", small = dir / "small.xyz";
   {
-    std::ofstream out(cloud);
-    for (int v = 0; v < sphere.V.rows(); ++v) out << sphere.V(v, 0) << ' ' << sphere.V(v, 1) << ' ' << sphere.V(v, 2) << '\n';
+    std::ofstream out(cloud), out_small(small);
+    for (int v = 0; v < sphere.V.rows(); ++v) {
+      out << sphere.V(v, 0) << ' ' << sphere.V(v, 1) << ' ' << sphere.V(v, 2) << '\n';
+      if (v < 50) out_small << sphere.V(v, 0) << ' ' << sphere.V(v, 1) << ' ' << sphere.V(v, 2) << '\n';
+    }
   }
   const auto good = dir / "good.obj";
   write_obj(good, sphere);
   auto r = test::run_bsc({"skeleton", cloud.string(), "--out", (dir / "s.json").string()}, 60);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(test::contains_text(r.err, "no faces")) << r.err;
-  r = test::run_bsc({"correspond", good.string(), cloud.string(), "--out", (dir / "m.txt").string()}, 60);
+  r = test::run_bsc({"correspond", cloud.string(), good.string(), "--out", (dir / "m.txt").string()}, 60);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(test::contains_text(r.err, cloud.string())) << r.err;
+  EXPECT_TRUE(test::contains_text(r.err, "no faces")) << r.err;
+  r = test::run_bsc({"correspond", good.string(), small.string(), "--out", (dir / "m.txt").string()}, 60);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(test::contains_text(r.err, small.string())) << r.err;
+  EXPECT_TRUE(test::contains_text(r.err, "no faces")) << r.err;
   r = test::run_bsc({"info", cloud.string()}, 60);
   EXPECT_EQ(r.exit_code, 2) << r.err;  // info reports the file as a point set (no faces)
   EXPECT_TRUE(test::contains_text(r.out, "vertices        " + std::to_string(sphere.V.rows()))) << r.out;

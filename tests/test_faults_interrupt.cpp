@@ -89,7 +89,7 @@ void expect_old_or_complete(const fs::path& file, const std::string& old_bytes, 
     if (name == "skeletons.json") read_skeletons_json(file);
     else if (file.extension() == ".glb" || file.extension() == ".gltf") import_rig_gltf(file);
     else if (file.extension() == ".bin") return;  // checked through its .gltf
-    else (void)nlohmann::json::parse(bytes);
+    else EXPECT_FALSE(nlohmann::json::parse(bytes).is_discarded()) << file;
   } catch (const std::exception& e) {
     ADD_FAILURE() << when << ": " << file << " is neither the old file nor a complete new one: " << e.what();
   }
