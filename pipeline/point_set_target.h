@@ -17,7 +17,8 @@ constexpr int kMinPointSetTargetPoints = 100;
 // file with `as_points`: its faces are dropped and every vertex it lists becomes a point).
 // Throws InputError naming the file as load_mesh does, and for a point set with fewer than
 // kMinPointSetTargetPoints points.
-LoadedMesh load_target(const std::filesystem::path& path, LoadOptions options, bool as_points = false);
+LoadedMesh load_target(const std::filesystem::path& path, LoadOptions options,
+                       bool as_points = false);
 
 // What correspondence needs of a target: shape_features for a mesh; for a point set, the
 // point-cloud features (point_set_features.h), whose mesh.F is the mesh reconstructed from

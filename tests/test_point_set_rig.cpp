@@ -38,7 +38,8 @@ nlohmann::json joints_of(const fs::path& rig_dir) {
 }
 
 nlohmann::json evaluate(const fs::path& rig_dir, const fs::path& truth) {
-  const auto r = test::run_bsc({"eval-rig", rig_dir.string(), "--truth", truth.string(), "--json"}, 300);
+  const auto r =
+      test::run_bsc({"eval-rig", rig_dir.string(), "--truth", truth.string(), "--json"}, 300);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return nlohmann::json::parse(r.out);
 }
@@ -59,9 +60,10 @@ TEST(PointSetRig, CraneFramesAsHalfShuffledPointsRigLikeTheMeshes) {
     write_half_shuffled_points(mesh, points / (std::string(name) + ".xyz"), 100 + frame);
     if (frame == 0) height = mesh.V.col(1).maxCoeff() - mesh.V.col(1).minCoeff();
   }
-  for (const auto& [frames, out] : {std::pair{meshes, dir / "rig_meshes"}, std::pair{points, dir / "rig_points"}}) {
-    const auto r = test::run_bsc({"rig", "--quiet", "--threads", "2", "--source", source.string(), "--frames",
-                                  frames.string(), "--out", out.string()},
+  for (const auto& [frames, out] :
+       {std::pair{meshes, dir / "rig_meshes"}, std::pair{points, dir / "rig_points"}}) {
+    const auto r = test::run_bsc({"rig", "--quiet", "--threads", "2", "--source", source.string(),
+                                  "--frames", frames.string(), "--out", out.string()},
                                  900);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(test::contains_text(r.out, "rigged 4 of 4 frames")) << r.out;
@@ -73,7 +75,8 @@ TEST(PointSetRig, CraneFramesAsHalfShuffledPointsRigLikeTheMeshes) {
   }
 
   // The skeletons transferred onto the points lie where those transferred onto the meshes do.
-  const auto mesh_joints = joints_of(dir / "rig_meshes"), point_joints = joints_of(dir / "rig_points");
+  const auto mesh_joints = joints_of(dir / "rig_meshes"),
+             point_joints = joints_of(dir / "rig_points");
   ASSERT_EQ(mesh_joints.size(), point_joints.size());
   double sum = 0;
   int count = 0;
@@ -87,12 +90,14 @@ TEST(PointSetRig, CraneFramesAsHalfShuffledPointsRigLikeTheMeshes) {
     }
   }
   const double mean_distance = sum / std::max(1, count);
-  std::cout << "mean joint distance, points vs meshes: " << mean_distance / height << " of the body height\n";
+  std::cout << "mean joint distance, points vs meshes: " << mean_distance / height
+            << " of the body height\n";
   EXPECT_LT(mean_distance, 0.03 * height);
 
   // Both rigs played back onto the full meshes: the point-set rig about as good, with its
   // joints inside the true surfaces about as often.
-  const auto on_meshes = evaluate(dir / "rig_meshes", meshes), on_points = evaluate(dir / "rig_points", meshes);
+  const auto on_meshes = evaluate(dir / "rig_meshes", meshes),
+             on_points = evaluate(dir / "rig_points", meshes);
   const double rmse_meshes = on_meshes["skinning_rmse_percent_of_diagonal"].get<double>();
   const double rmse_points = on_points["skinning_rmse_percent_of_diagonal"].get<double>();
   std::cout << "skinning RMSE on the full meshes (% of the diagonal): mesh targets " << rmse_meshes
@@ -121,9 +126,10 @@ TEST(PointSetRig, TargetsLoadAsPointsWhenAskedOrWithoutFaces) {
     EXPECT_TRUE(test::contains_text(e.what(), "few.obj")) << e.what();
   }
   // A point set is never a source.
-  const auto r = test::run_bsc({"rig", "--quiet", "--source", (dir / "few.obj").string(), "--frames",
-                                (dir / "sphere.obj").string(), "--out", (dir / "rig").string()},
-                               120);
+  const auto r =
+      test::run_bsc({"rig", "--quiet", "--source", (dir / "few.obj").string(), "--frames",
+                     (dir / "sphere.obj").string(), "--out", (dir / "rig").string()},
+                    120);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(test::contains_text(r.err, "no faces")) << r.err;
 }
