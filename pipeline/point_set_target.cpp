@@ -15,7 +15,7 @@ LoadedMesh load_target(const std::filesystem::path& path, LoadOptions options, b
   const int n = static_cast<int>(raw.points.size());
   if (point_set && n > 0 && n < kMinPointSetTargetPoints)
     throw InputError(path.string(), "has no faces and only " + std::to_string(n) +
-                                        " points: a point-set target needs at least " +
+                                        " vertices: a point-set target needs at least " +
                                         std::to_string(kMinPointSetTargetPoints));
   options.allow_point_set = true;
   return clean_mesh(raw, path.string(), options);
