@@ -100,7 +100,8 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   frame.quality["alignment_cost"] = r.alignment_cost;
 
   auto t = std::chrono::steady_clock::now();
-  frame.joints = transfer_joints(source.joint_groups, frame.map, frame.mesh.V, options.transfer);
+  frame.joints = transfer_joints(source.skeleton, source.mesh.V, source.joint_groups, frame.map, frame.mesh.V,
+                                 options.transfer);
   frame.global = bone_transforms(source.skeleton, source.mesh.V, frame.aligned, source.bone_region, frame.joints);
   frame.timings_ms["transfer"] = elapsed_ms(t);
   const Mesh& surface = frame.surface ? *frame.surface : frame.mesh;

@@ -3,14 +3,19 @@
 #include <algorithm>
 #include <numeric>
 
+#include "procrustes.h"
+
 namespace bsc {
 
-Eigen::Vector3d robust_centroid(const Vertices& points, double outlier_factor) {
+namespace {
+
+// Rows of `points` that are not outliers: within `outlier_factor` x the median distance
+// of the coordinate-wise median (all rows for few points or factor <= 0).
+std::vector<int> robust_inliers(const Vertices& points, double outlier_factor) {
   const Eigen::Index n = points.rows();
-  if (n == 0) return Eigen::Vector3d::Zero();
-  Eigen::Vector3d mean = points.colwise().mean().transpose();
-  if (n < 4 || outlier_factor <= 0) return mean;
-  // Coordinate-wise median as a robust anchor, then the mean of the inliers around it.
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  if (n < 4 || outlier_factor <= 0) return all;
   Eigen::Vector3d median;
   std::vector<double> column(n);
   for (int k = 0; k < 3; ++k) {
@@ -23,14 +28,23 @@ Eigen::Vector3d robust_centroid(const Vertices& points, double outlier_factor) {
   std::vector<double> sorted = distance;
   std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
   const double limit = outlier_factor * std::max(sorted[n / 2], 1e-12);
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int count = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (distance[i] > limit) continue;
-    sum += points.row(i).transpose();
-    ++count;
-  }
-  return count ? Eigen::Vector3d(sum / count) : mean;
+  std::vector<int> inliers;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (distance[i] <= limit) inliers.push_back(static_cast<int>(i));
+  return inliers.empty() ? all : inliers;
+}
+
+Vertices rows_of(const Vertices& points, const std::vector<int>& rows) {
+  Vertices out(rows.size(), 3);
+  for (size_t k = 0; k < rows.size(); ++k) out.row(k) = points.row(rows[k]);
+  return out;
+}
+
+}  // namespace
+
+Eigen::Vector3d robust_centroid(const Vertices& points, double outlier_factor) {
+  if (points.rows() == 0) return Eigen::Vector3d::Zero();
+  return rows_of(points, robust_inliers(points, outlier_factor)).colwise().mean().transpose();
 }
 
 std::vector<std::vector<int>> joint_groups(const Skeleton& skeleton, const Vertices& source_V,
@@ -68,6 +82,34 @@ Vertices transfer_joints(const std::vector<std::vector<int>>& groups, const std:
     }
     mapped.conservativeResize(count, 3);
     joints.row(j) = robust_centroid(mapped, options.outlier_factor).transpose();
+  }
+  return joints;
+}
+
+Vertices transfer_joints(const Skeleton& skeleton, const Vertices& source_V,
+                         const std::vector<std::vector<int>>& groups, const std::vector<int>& map,
+                         const Vertices& target_V, const TransferOptions& options) {
+  Vertices joints(groups.size(), 3);
+  for (size_t j = 0; j < groups.size(); ++j) {
+    std::vector<int> sources, targets;
+    for (int v : groups[j]) {
+      if (v < 0 || v >= static_cast<int>(map.size()) || map[v] < 0) continue;
+      sources.push_back(v);
+      targets.push_back(map[v]);
+    }
+    if (sources.empty()) {
+      joints.row(j).setZero();
+      continue;
+    }
+    const Vertices mapped = rows_of(target_V, targets);
+    const std::vector<int> inliers = robust_inliers(mapped, options.outlier_factor);
+    std::vector<int> inlier_sources(inliers.size());
+    for (size_t k = 0; k < inliers.size(); ++k) inlier_sources[k] = sources[inliers[k]];
+    const Vertices A = rows_of(source_V, inlier_sources), B = rows_of(mapped, inliers);
+    const Eigen::Vector3d a = A.colwise().mean().transpose(), b = B.colwise().mean().transpose();
+    const Eigen::Vector3d offset = skeleton.joints[j].position - a;
+    const Eigen::Matrix3d R = best_rotation(A, B, a, b);
+    joints.row(j) = (b + R * offset).transpose();
   }
   return joints;
 }

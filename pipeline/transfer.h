@@ -30,6 +30,15 @@ std::vector<std::vector<int>> joint_groups(const Skeleton& skeleton, const Verti
 Vertices transfer_joints(const std::vector<std::vector<int>>& groups, const std::vector<int>& map,
                          const Vertices& target_V, const TransferOptions& options = {});
 
+// The same, keeping each source joint's offset from its group: target joint = robust
+// centroid of the mapped group + R (p_j - centroid of the same source vertices), R the
+// group's best rotation. A joint placed off its group's centroid (a given skeleton, an
+// end joint inside its extremity) stays where it was relative to the surface, and a
+// frame identical to the source gets the source joints back exactly.
+Vertices transfer_joints(const Skeleton& skeleton, const Vertices& source_V,
+                         const std::vector<std::vector<int>>& groups, const std::vector<int>& map,
+                         const Vertices& target_V, const TransferOptions& options = {});
+
 // Robust centroid of points (see TransferOptions::outlier_factor).
 Eigen::Vector3d robust_centroid(const Vertices& points, double outlier_factor);
 

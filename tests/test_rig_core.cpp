@@ -86,6 +86,29 @@ TEST(Transfer, RigidMotionMovesJointsExactly) {
     EXPECT_LT((target_joints.row(j).transpose() - (R * source_joints.row(j).transpose() + t)).norm(), 1e-9);
 }
 
+// Joints placed off their group's centroid (a given skeleton, an end joint inside its
+// extremity) keep their place relative to the surface: back exactly on the source
+// itself, moved rigidly with a rigidly moved frame; the plain centroid would not.
+TEST(Transfer, OffCentreJointsKeepTheirOffsetFromTheirGroup) {
+  Arm arm = make_arm();
+  for (auto& joint : arm.skeleton.joints) joint.position += Eigen::Vector3d(0.05, 0.0, -0.03);
+  std::vector<int> identity(arm.mesh.num_vertices());
+  std::iota(identity.begin(), identity.end(), 0);
+  const auto groups = joint_groups(arm.skeleton, arm.mesh.V, arm.vertex_joint);
+  const Vertices same = transfer_joints(arm.skeleton, arm.mesh.V, groups, identity, arm.mesh.V);
+  const Eigen::Matrix3d R = axis_angle(70, {1, 2, 3});
+  const Eigen::Vector3d t(1, 2, 3);
+  const Vertices moved = (arm.mesh.V * R.transpose()).rowwise() + t.transpose();
+  const Vertices carried = transfer_joints(arm.skeleton, arm.mesh.V, groups, identity, moved);
+  const Vertices centroids = transfer_joints(groups, identity, arm.mesh.V);
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d p = arm.skeleton.joints[j].position;
+    EXPECT_LT((same.row(j).transpose() - p).norm(), 1e-9);
+    EXPECT_LT((carried.row(j).transpose() - (R * p + t)).norm(), 1e-9);
+    EXPECT_GT((centroids.row(j).transpose() - p).norm(), 0.05);
+  }
+}
+
 TEST(Transfer, BentArmJointsLandNearTheTrueJoints) {
   Arm arm = make_arm();
   // Groups as rings around each joint (the joint-to-surface map a skeleton stage gives).

@@ -38,6 +38,7 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
     std::string source, target, out;
     bool json = false;
     bool as_points = false;
+    bool paper_only = false;
     long long max_vertices = kDefaultMaxVertices;
   };
   auto o = std::make_shared<Options>();
@@ -47,12 +48,15 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--json", o->json, "Print per-stage timings, base points and the symmetry decision as JSON");
   cmd->add_flag("--as-points", o->as_points, "Use the target's vertices as a point set (its faces dropped)");
   add_max_vertices_option(cmd, o->max_vertices);
+  cmd->add_flag("--paper-only", o->paper_only,
+                "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
   cmd->callback([&run, o] {
     run = [o] {
       LoadOptions load;
       load.max_vertices = o->max_vertices;
       const LoadedMesh s = load_mesh(o->source, load), t = load_target(o->target, load, o->as_points);
       CorrespondenceOptions options;
+      options.register_surfaces = !o->paper_only;
       auto& cancel = interrupt_token();
       ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);
       ShapeFeatures ft;

@@ -36,6 +36,7 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
     bool json = false;
     bool keep_order = false;
     bool as_points = false;
+    bool paper_only = false;
     std::string errors_out;
   };
   auto o = std::make_shared<Options>();
@@ -48,11 +49,14 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--keep-order", o->keep_order, "Keep the targets in the given order");
   cmd->add_flag("--as-points", o->as_points,
                 "Correspond to the targets' vertices as point sets (faces dropped); errors still measured on the meshes");
+  cmd->add_flag("--paper-only", o->paper_only,
+                "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
   cmd->callback([&run, o] {
     run = [o] {
       auto files = expand_sequence(o->targets, o->keep_order);
       const LoadedMesh s = load_mesh(o->source);
       CorrespondenceOptions options;
+      options.register_surfaces = !o->paper_only;
       auto& cancel = interrupt_token();
       const ShapeFeatures fs_mesh = shape_features(s.mesh, options, true, &cancel);
       const ShapeFeatures fs = o->as_points ? source_features_for_point_sets(fs_mesh) : fs_mesh;
