@@ -1,0 +1,93 @@
+// `bsc rig` end to end and `bsc eval-rig` on it: the bundled walk (every frame shares the
+// source's connectivity, so the truth is known) gives one skeleton for every frame, inside
+// every frame, a rig that reproduces the frames; with the given CesiumMan skeleton (from
+// ../shared) the transferred joints land on the ground-truth joints.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace bsc {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path bundled_frames() { return test::source_dir() / "assets" / "cesiumman" / "frames"; }
+
+// Every third frame of the bundled walk, linked into a directory of their own.
+fs::path some_frames(const test::TempDir& dir) {
+  const fs::path frames = dir / "frames";
+  fs::create_directories(frames);
+  for (int k = 0; k < 24; k += 3) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%03d.obj", k);
+    fs::create_symlink(bundled_frames() / name, frames / name);
+  }
+  return frames;
+}
+
+nlohmann::json evaluate(const fs::path& out, const fs::path& truth, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"eval-rig", out.string(), "--truth", truth.string(), "--json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = test::run_bsc(args, 300);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+TEST(RigJob, BundledWalkGivesOneConsistentSkeletonAndARigThatReproducesIt) {
+  test::TempDir dir;
+  const fs::path frames = some_frames(dir);
+  const fs::path out = dir / "out";
+  const auto r = test::run_bsc({"rig", "--quiet", "--source", (frames / "frame_000.obj").string(), "--frames",
+                                frames.string(), "--out", out.string()},
+                               600);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* file : {"skeletons.json", "report.json", "rig.glb"}) EXPECT_TRUE(fs::exists(out / file)) << file;
+  const auto skeletons = nlohmann::json::parse(test::read_text(out / "skeletons.json"));
+  const size_t joints = skeletons["joints"].size();
+  ASSERT_GE(joints, 15u);
+  ASSERT_EQ(skeletons["frames"].size(), 8u);
+  for (const auto& frame : skeletons["frames"]) ASSERT_EQ(frame["positions"].size(), joints);
+
+  // The transferred joints (group centroids carried through the map) are inside every frame.
+  const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
+  EXPECT_EQ(report["quality"]["transfer_inside_rate"].get<double>(), 1.0);
+  EXPECT_EQ(report["quality"]["skipped_frames"].get<int>(), 0);
+
+  const auto e = evaluate(out, frames);
+  EXPECT_TRUE(e["same_joints_and_parents_in_every_frame"].get<bool>());
+  EXPECT_LT(e["bone_length_cv_max"].get<double>(), 0.05);
+  // The written joints are the articulated rig's (constant bone lengths): a bone whose
+  // transferred length differs can carry its child joint a little out of a thin limb
+  // (measured 87.5 % inside here, 97 % on the crane; see the rig issue's note).
+  EXPECT_GE(e["inside_rate"].get<double>(), 0.8);
+  // The source frame itself is reproduced exactly; every frame within a few percent.
+  EXPECT_LT(e["skinning_rmse_percent_per_frame"][0].get<double>(), 0.05);
+  EXPECT_LT(e["skinning_rmse_percent_of_diagonal"].get<double>(), 3.0);
+}
+
+TEST(RigJob, GivenCesiumSkeletonLandsOnTheTrueJoints) {
+  BSC_REQUIRE_SHARED(skeleton, "cesiumman/source_skeleton.json");
+  BSC_REQUIRE_SHARED(truth_joints, "cesiumman/ground_truth_joints.json");
+  test::TempDir dir;
+  const fs::path out = dir / "out";
+  const auto r = test::run_bsc({"rig", "--quiet", "--source", (bundled_frames() / "frame_000.obj").string(),
+                                "--frames", bundled_frames().string(), "--source-skeleton", skeleton.string(),
+                                "--out", out.string()},
+                               600);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto skeletons = nlohmann::json::parse(test::read_text(out / "skeletons.json"));
+  ASSERT_EQ(skeletons["joints"].size(), 19u);
+  EXPECT_EQ(skeletons["joints"][0]["name"], nlohmann::json::parse(test::read_text(skeleton))["joints"][0]["name"]);
+  const auto e = evaluate(out, bundled_frames(), {"--joints", truth_joints.string()});
+  std::cout << "[ info ] joint error " << e["joint_error_body_height_mean"].get<double>() * 100
+            << " % of the body height, skinning RMSE " << e["skinning_rmse_percent_of_diagonal"].get<double>()
+            << " % of the diagonal\n";
+  EXPECT_LE(e["joint_error_body_height_mean"].get<double>(), 0.02);  // the bound
+  EXPECT_GE(e["inside_rate"].get<double>(), 0.95);
+}
+
+}  // namespace
+}  // namespace bsc
