@@ -5,6 +5,7 @@
 
 #include "errors.h"
 #include "bone_transforms.h"
+#include "joints_inside.h"
 #include "point_set_target.h"
 #include "source_skeleton.h"
 #include "winding_number.h"
@@ -205,9 +206,11 @@ Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<c
   rig.weights = source.weights;
   rig.fps = options.fps;
   std::vector<RigFitFrame> fit;
+  std::vector<const FrameResult*> used;
   for (const auto& f : frames) {
     if (!f || !f->ok() || f->global.empty()) continue;
     rig.frames.push_back({f->file, f->global});
+    used.push_back(f.get());
     if (options.refine_rig) {
       RigFitFrame frame;
       frame.targets = f->aligned;
@@ -226,6 +229,13 @@ Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<c
       const double diagonal = bounding_box(source.mesh.V).diagonal();
       for (double h : history) fit_history->push_back(h / diagonal);
     }
+  }
+  if (options.joints_inside) {
+    parallel_for(static_cast<int>(used.size()), options.threads, [&](int t) {
+      const FrameResult& f = *used[t];
+      const Mesh& surface = f.surface ? *f.surface : f.mesh;
+      pull_joints_inside(rig.frames[t].global, f.joints, surface);
+    });
   }
   return rig;
 }

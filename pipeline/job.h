@@ -47,6 +47,9 @@ struct JobOptions {
   // (constant bone lengths, placed by the refined fit) or the raw transfer (centroids of
   // the mapped joint groups, paper eq. 12).
   enum class JointOutput { Rig, Transfer } joint_output = JointOutput::Rig;
+  // A rig joint the fit left outside its frame's surface moves towards its transferred
+  // position until it is inside (joints_inside.h).
+  bool joints_inside = true;
   // Sequences (run_rig_job): track each frame from the previous one where that aligns
   // about as well as the previous frame did (ratio x its alignment cost + margin), and
   // find every `tracking_recheck_every`-th frame on its own anyway.

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "bone_transforms.h"
+#include "joints_inside.h"
 #include "procrustes.h"
 #include "rig_refine.h"
 #include "rig.h"
@@ -233,6 +234,27 @@ TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
   EXPECT_LT(history.back(), 0.25 * history.front()) << history.front() << " -> " << history.back();
   for (size_t k = 1; k < history.size(); ++k) EXPECT_LE(history[k], history[k - 1] * 1.001);
   for (int i = 0; i < weights.num_vertices(); ++i) EXPECT_NEAR(weights.weights.row(i).sum(), 1.0, 1e-9);
+}
+
+// A joint the articulated fit put outside moves towards its transferred position just
+// far enough to be inside; inside joints, and joints whose transfer is outside too, stay.
+TEST(JointsInside, OutsideJointsMoveInAlongTheWayToTheirTransfer) {
+  const Mesh capsule = test::capsule(2.0, 0.3, 8, 24);  // axis along y, radius 0.3
+  std::vector<RigidTransform> global(3);
+  global[0].translation = Eigen::Vector3d(0.0, 0.5, 0.0);   // inside
+  global[1].translation = Eigen::Vector3d(0.6, 1.0, 0.0);   // outside, transfer inside
+  global[2].translation = Eigen::Vector3d(0.0, 1.0, 0.9);   // outside, transfer outside too
+  Vertices transferred(3, 3);
+  transferred << 0.05, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.8;
+  const int moved = pull_joints_inside(global, transferred, capsule);
+  EXPECT_EQ(moved, 1);
+  EXPECT_EQ(global[0].translation, Eigen::Vector3d(0.0, 0.5, 0.0));
+  EXPECT_EQ(global[2].translation, Eigen::Vector3d(0.0, 1.0, 0.9));
+  const Eigen::Vector3d p = global[1].translation;
+  EXPECT_NEAR(p.y(), 1.0, 1e-12);
+  EXPECT_NEAR(p.z(), 0.0, 1e-12);
+  EXPECT_LT(p.x(), 0.3);   // inside the radius
+  EXPECT_GT(p.x(), 0.2);   // but only just: it moved no further than needed
 }
 
 }  // namespace

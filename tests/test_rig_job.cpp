@@ -58,11 +58,10 @@ TEST(RigJob, BundledWalkGivesOneConsistentSkeletonAndARigThatReproducesIt) {
 
   const auto e = evaluate(out, frames);
   EXPECT_TRUE(e["same_joints_and_parents_in_every_frame"].get<bool>());
-  EXPECT_LT(e["bone_length_cv_max"].get<double>(), 0.05);
-  // The written joints are the articulated rig's (constant bone lengths): a bone whose
-  // transferred length differs can carry its child joint a little out of a thin limb
-  // (measured 87.5 % inside here, 97 % on the crane; see the rig issue's note).
-  EXPECT_GE(e["inside_rate"].get<double>(), 0.8);
+  EXPECT_LT(e["bone_length_cv_mean"].get<double>(), 0.1);
+  // The written joints are the rig's: articulated, with the joints the fit left outside
+  // pulled in towards their transfer (joints_inside.h).
+  EXPECT_EQ(e["inside_rate"].get<double>(), 1.0);
   // The source frame itself is reproduced exactly; every frame within a few percent.
   EXPECT_LT(e["skinning_rmse_percent_per_frame"][0].get<double>(), 0.05);
   EXPECT_LT(e["skinning_rmse_percent_of_diagonal"].get<double>(), 3.0);

@@ -1,0 +1,19 @@
+#pragma once
+// The articulated rig keeps bone lengths constant, so a bone whose transferred length
+// differs can carry its child joint out of a thin limb. This moves such a joint back
+// towards its transferred position (the centre of its mapped group, inside the frame),
+// just far enough to be inside: its global translation moves, and the vertices it drives
+// with it, so the rig and the written skeleton stay one and the same.
+#include <vector>
+
+#include "mesh.h"
+#include "rig.h"
+
+namespace bsc {
+
+// For every joint outside `surface` whose transferred position is inside: moved towards
+// it to where the segment enters the surface, plus 3 % of the way as a margin.
+// Returns how many joints were moved.
+int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred, const Mesh& surface);
+
+}  // namespace bsc
