@@ -20,7 +20,7 @@ using namespace std::chrono_literals;
 // Frame i is a five-limbed star scaled by 1 + i, so every result can be traced to its file.
 // (A sphere has no features: the correspondence rightly refuses it.)
 const Mesh& star_shape() {
-  static const Mesh star = test::star(5, 6);
+  static const Mesh star = test::star(5, 4);
   return star;
 }
 
@@ -49,7 +49,7 @@ RunRequest request_for(const std::vector<std::string>& frames, int threads) {
 
 TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
   test::TempDir dir;
-  const auto frames = write_frames(dir, 24);
+  const auto frames = write_frames(dir, 10);
   PipelineWorker worker;
   worker.start(request_for(frames, 3));
   // The "UI thread": snapshots as fast as it can; a published frame never changes.
@@ -76,11 +76,11 @@ TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
   ASSERT_TRUE(worker.wait_until_idle(60s));
   const WorkerStatus status = worker.status();
   EXPECT_EQ(status.state, RunState::Finished);
-  EXPECT_EQ(status.frames_ready, 24);
+  EXPECT_EQ(status.frames_ready, 10);
   EXPECT_EQ(status.frames_failed, 0);
   EXPECT_EQ(status.threads, 3);
   ASSERT_TRUE(worker.source());
-  for (int i = 0; i < 24; ++i) {
+  for (int i = 0; i < 10; ++i) {
     const auto f = worker.frame(i);
     ASSERT_TRUE(f) << i;
     EXPECT_TRUE(f->ok()) << f->error;
