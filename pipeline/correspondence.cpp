@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numeric>
 #include <cstdio>
 #include <cstdlib>
+#include <numeric>
 #include <random>
 
 #include "geodesics.h"
@@ -22,7 +22,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
 
 void check(const CancelToken* cancel) {
   if (cancel) cancel->throw_if_cancelled();
@@ -35,8 +37,9 @@ Eigen::VectorXd base_point_summary(const Eigen::MatrixXd& sihks) { return sihks.
 
 // Signed gradient angles of distance-field pairs: the orientation-aware coordinates.
 // `gradients[c]` are the face gradients of distance column c; pairs index columns of `cols`.
-Eigen::MatrixXd orientation_features(const Mesh& mesh, const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& gradients,
-                                     const std::vector<int>& cols, const std::vector<std::pair<int, int>>& pairs) {
+Eigen::MatrixXd orientation_features(
+    const Mesh& mesh, const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& gradients,
+    const std::vector<int>& cols, const std::vector<std::pair<int, int>>& pairs) {
   Eigen::MatrixXd out(mesh.V.rows(), pairs.size());
   for (size_t p = 0; p < pairs.size(); ++p)
     out.col(p) = signed_gradient_angle_of_gradients(mesh.V, mesh.F, gradients[cols[pairs[p].first]],
@@ -44,9 +47,11 @@ Eigen::MatrixXd orientation_features(const Mesh& mesh, const std::vector<Eigen::
   return out;
 }
 
-std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> distance_gradients(const Mesh& mesh, const Eigen::MatrixXd& distances) {
+std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> distance_gradients(
+    const Mesh& mesh, const Eigen::MatrixXd& distances) {
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> g(distances.cols());
-  for (Eigen::Index c = 0; c < distances.cols(); ++c) g[c] = face_gradients(mesh.V, mesh.F, distances.col(c));
+  for (Eigen::Index c = 0; c < distances.cols(); ++c)
+    g[c] = face_gradients(mesh.V, mesh.F, distances.col(c));
   return g;
 }
 
@@ -79,8 +84,8 @@ std::vector<int> sample_rows(int n, int count) {
 }
 
 struct HypothesisTest {
-  double residual = 0;      // mean distance-embedding mismatch of the nearest-neighbour map
-  double orientation = 0;   // correlation of signed features through that map, in [-1, 1]
+  double residual = 0;     // mean distance-embedding mismatch of the nearest-neighbour map
+  double orientation = 0;  // correlation of signed features through that map, in [-1, 1]
 };
 
 // Quick map of the sample rows by nearest neighbour in the distance embedding alone
@@ -88,8 +93,9 @@ struct HypothesisTest {
 // coordinate (comparable between hypotheses with different numbers of matched points)
 // and the correlation of the orientation features through it: positive when the map
 // keeps orientation, negative for a mirror.
-HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd& Dt, const Eigen::MatrixXd& Os,
-                               const Eigen::MatrixXd& Ot, const std::vector<int>& rows) {
+HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd& Dt,
+                               const Eigen::MatrixXd& Os, const Eigen::MatrixXd& Ot,
+                               const std::vector<int>& rows) {
   const KdTree tree(Dt);
   HypothesisTest t;
   double agree = 0, magnitude = 0, squared = 0;
@@ -103,15 +109,18 @@ HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd&
       magnitude += std::abs(Os(i, p) * Ot(j, p));
     }
   }
-  t.residual = std::sqrt(squared / std::max<size_t>(1, rows.size()) / std::max<Eigen::Index>(1, Ds.cols()));
+  t.residual =
+      std::sqrt(squared / std::max<size_t>(1, rows.size()) / std::max<Eigen::Index>(1, Ds.cols()));
   t.orientation = magnitude > 0 ? agree / magnitude : 0.0;
   return t;
 }
 
 // The final map read off aligned surfaces: a flow between the registered source and the
 // target in positions (per sqrt(area)) and normals.
-std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deformed, const Mesh& target, double sqrt_area,
-                                      const CorrespondenceOptions& options, AssignmentStats* stats) {
+std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deformed,
+                                      const Mesh& target, double sqrt_area,
+                                      const CorrespondenceOptions& options,
+                                      AssignmentStats* stats) {
   const double scale = 1.0 / sqrt_area, nw = options.normal_weight;
   Eigen::MatrixXd Es(source.num_vertices(), 6), Et(target.num_vertices(), 6);
   Es << scale * deformed, nw * vertex_normals(deformed, source.F);
@@ -150,8 +159,8 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
 
   t = Clock::now();
   const auto& bp = options.base_points;
-  f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area, bp.max_points,
-                                 bp.min_prominence);
+  f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area,
+                                 bp.max_points, bp.min_prominence);
   const int m = static_cast<int>(f.base.vertices.size());
   f.base_distances = f.heat->distances(f.base.vertices) / f.sqrt_area;
   f.base.descriptors.resize(m, f.sihks.cols());
@@ -159,7 +168,8 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   for (int a = 0; a < m; ++a) {
     f.base.descriptors.row(a) = f.sihks.row(f.base.vertices[a]);
     for (int b = 0; b < m; ++b)
-      f.base.geodesics(a, b) = 0.5 * (f.base_distances(f.base.vertices[a], b) + f.base_distances(f.base.vertices[b], a));
+      f.base.geodesics(a, b) =
+          0.5 * (f.base_distances(f.base.vertices[a], b) + f.base_distances(f.base.vertices[b], a));
   }
   // The shape's own left/right symmetry on its base points: the best self-matching other
   // than the identity, accepted when it preserves the geodesics about as well.
@@ -170,7 +180,9 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   if (options.spectral_refinement) {
     t = Clock::now();
     if (as_source) {
-      f.samples = farthest_point_sampling(*f.fast_marching, std::min(options.source_samples, mesh.num_vertices()), -1).samples;
+      f.samples = farthest_point_sampling(*f.fast_marching,
+                                          std::min(options.source_samples, mesh.num_vertices()), -1)
+                      .samples;
     } else {
       // Any spread set does for the target side: a fixed-seed shuffle of the vertices.
       std::vector<int> all(mesh.num_vertices());
@@ -184,7 +196,8 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   }
   if (as_source && options.register_surfaces) {
     t = Clock::now();
-    f.graph = std::make_shared<DeformationGraph>(deformation_graph(mesh, *f.fast_marching, options.registration.nodes));
+    f.graph = std::make_shared<DeformationGraph>(
+        deformation_graph(mesh, *f.fast_marching, options.registration.nodes));
     f.timings_ms["deformation graph"] = ms_since(t);
   }
   return f;
@@ -196,7 +209,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   auto t = Clock::now();
   auto hypotheses = match_base_points(source.base, target.base, options.matching);
   if (hypotheses.empty()) throw std::runtime_error("no consistent base-point matching");
-  if (static_cast<int>(hypotheses.size()) > options.hypotheses) hypotheses.resize(options.hypotheses);
+  if (static_cast<int>(hypotheses.size()) > options.hypotheses)
+    hypotheses.resize(options.hypotheses);
   // Intrinsic scores cannot tell left from right, and not only as a whole: each pair of
   // symmetric base points (hands, feet) can swap on its own at almost no intrinsic cost.
   // Add every hypothesis with every combination of its symmetric pairs swapped, so the
@@ -244,13 +258,18 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     c.pairs = feature_pairs(static_cast<int>(c.s_cols.size()), options.orientation_pairs);
     const Eigen::MatrixXd Ds = columns(source.base_distances, c.s_cols);
     const Eigen::MatrixXd Dt = columns(target.base_distances, c.t_cols);
-    const Eigen::MatrixXd Os = orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
-    const Eigen::MatrixXd Ot = orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
+    const Eigen::MatrixXd Os =
+        orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
+    const Eigen::MatrixXd Ot =
+        orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
     c.test = test_hypothesis(Ds, Dt, Os, Ot, rows);
     if (std::getenv("BSC_DEBUG_HYPOTHESES")) {
       std::fprintf(stderr, "hypothesis:");
-      for (size_t k = 0; k < c.s_cols.size(); ++k) std::fprintf(stderr, " %d->%d", source.base.vertices[c.s_cols[k]], target.base.vertices[c.t_cols[k]]);
-      std::fprintf(stderr, "  orientation %.3f residual %.4f\n", c.test.orientation, c.test.residual);
+      for (size_t k = 0; k < c.s_cols.size(); ++k)
+        std::fprintf(stderr, " %d->%d", source.base.vertices[c.s_cols[k]],
+                     target.base.vertices[c.t_cols[k]]);
+      std::fprintf(stderr, "  orientation %.3f residual %.4f\n", c.test.orientation,
+                   c.test.residual);
     }
     candidates.push_back(std::move(c));
     check(cancel);
@@ -263,36 +282,45 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   // the mirror (and a limb swap) aligns clearly worse than the right labelling.
   std::vector<int> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return candidates[a].test.residual < candidates[b].test.residual; });
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return candidates[a].test.residual < candidates[b].test.residual;
+  });
   std::vector<int> shortlist;
   for (int i : order)
-    if (candidates[i].test.residual <= options.shortlist_residual_ratio * candidates[order[0]].test.residual &&
+    if (candidates[i].test.residual <=
+            options.shortlist_residual_ratio * candidates[order[0]].test.residual &&
         static_cast<int>(shortlist.size()) < options.shortlist)
       shortlist.push_back(i);
   int chosen = shortlist[0];
   double chosen_cost = 0, rival_cost = 0;
-  std::vector<std::vector<int>> quick_maps(candidates.size());  // nearest maps of the tried hypotheses
+  // A hypothesis's embedding of both shapes: distances to its base points plus orientation
+  // features.
+  auto embedding = [&](const Candidate& h) {
+    return std::pair{concat(columns(source.base_distances, h.s_cols),
+                            orientation_features(source.mesh, source_gradients, h.s_cols, h.pairs),
+                            options.orientation_weight),
+                     concat(columns(target.base_distances, h.t_cols),
+                            orientation_features(target.mesh, target_gradients, h.t_cols, h.pairs),
+                            options.orientation_weight)};
+  };
+  std::vector<std::vector<int>> quick_maps(
+      candidates.size());  // nearest maps of the tried hypotheses
   if (source.graph && shortlist.size() > 1) {
     std::vector<double> cost(shortlist.size());
     RegistrationOptions quick = options.registration;
     quick.iterations = options.hypothesis_iterations;
     quick.stride = options.hypothesis_stride;
     for (size_t k = 0; k < shortlist.size(); ++k) {
-      const Candidate& h = candidates[shortlist[k]];
-      const Eigen::MatrixXd Es = concat(columns(source.base_distances, h.s_cols),
-                                        orientation_features(source.mesh, source_gradients, h.s_cols, h.pairs),
-                                        options.orientation_weight);
-      const Eigen::MatrixXd Et = concat(columns(target.base_distances, h.t_cols),
-                                        orientation_features(target.mesh, target_gradients, h.t_cols, h.pairs),
-                                        options.orientation_weight);
+      const auto [Es, Et] = embedding(candidates[shortlist[k]]);
       const auto& quick_map = quick_maps[shortlist[k]] = nearest_assignment(Es, Et);
       Vertices prior(quick_map.size(), 3);
       for (size_t i = 0; i < quick_map.size(); ++i) prior.row(i) = target.mesh.V.row(quick_map[i]);
-      const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior,
-                                         Eigen::VectorXd::Ones(prior.rows()), target.sqrt_area, quick, cancel);
+      const auto reg =
+          register_nonrigid(source.mesh, *source.graph, target.mesh, prior,
+                            Eigen::VectorXd::Ones(prior.rows()), target.sqrt_area, quick, cancel);
       cost[k] = reg.alignment_cost();
-      if (std::getenv("BSC_DEBUG_HYPOTHESES")) std::fprintf(stderr, "  shortlisted %d: alignment %.5f\n", shortlist[k], cost[k]);
+      if (std::getenv("BSC_DEBUG_HYPOTHESES"))
+        std::fprintf(stderr, "  shortlisted %d: alignment %.5f\n", shortlist[k], cost[k]);
     }
     const size_t best = std::min_element(cost.begin(), cost.end()) - cost.begin();
     chosen = shortlist[best];
@@ -312,7 +340,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   result.orientation_score = c.test.orientation;
   result.hypotheses_tried = static_cast<int>(shortlist.size());
   for (size_t k = 0; k < c.s_cols.size(); ++k)
-    result.base_pairs.emplace_back(source.base.vertices[c.s_cols[k]], target.base.vertices[c.t_cols[k]]);
+    result.base_pairs.emplace_back(source.base.vertices[c.s_cols[k]],
+                                   target.base.vertices[c.t_cols[k]]);
   result.timings_ms["symmetry"] = ms_since(t);
 
   // First dense map: distances to the matched base points plus orientation features, as
@@ -320,15 +349,11 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   // be bijective: the chosen hypothesis's nearest map (already made when it was tried) does.
   t = Clock::now();
   const bool refine = options.register_surfaces && source.graph;
-  const Eigen::MatrixXd Es = concat(columns(source.base_distances, c.s_cols),
-                                    orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs),
-                                    options.orientation_weight);
-  const Eigen::MatrixXd Et = concat(columns(target.base_distances, c.t_cols),
-                                    orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs),
-                                    options.orientation_weight);
+  const auto [Es, Et] = embedding(c);
   AssignmentStats stats;
   if (refine && !options.flow_prior) {
-    result.map = quick_maps[chosen].empty() ? nearest_assignment(Es, Et) : std::move(quick_maps[chosen]);
+    result.map =
+        quick_maps[chosen].empty() ? nearest_assignment(Es, Et) : std::move(quick_maps[chosen]);
   } else {
     result.map = min_cost_assignment(Es, Et, options.assignment, &stats);
     result.embedding_residual = stats.mean_cost;
@@ -348,14 +373,16 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       // ZoomOut on the samples; its map becomes the registration's prior (samples only).
       const auto zt = Clock::now();
       Eigen::MatrixXd target_sample_points(target.samples.size(), 3);
-      for (size_t j = 0; j < target.samples.size(); ++j) target_sample_points.row(j) = target.mesh.V.row(target.samples[j]);
+      for (size_t j = 0; j < target.samples.size(); ++j)
+        target_sample_points.row(j) = target.mesh.V.row(target.samples[j]);
       const KdTree sample_tree(target_sample_points);
       std::vector<int> sample_map(source.samples.size());
       for (size_t i = 0; i < source.samples.size(); ++i) {
         const Eigen::Vector3d p = target.mesh.V.row(result.map[source.samples[i]]).transpose();
         sample_map[i] = sample_tree.nearest(p.data());
       }
-      sample_map = zoomout(*source.spectrum, *target.spectrum, source.samples, target.samples, sample_map, options.zoomout);
+      sample_map = zoomout(*source.spectrum, *target.spectrum, source.samples, target.samples,
+                           sample_map, options.zoomout);
       trust.setZero();
       for (size_t i = 0; i < source.samples.size(); ++i) {
         prior.row(source.samples[i]) = target.mesh.V.row(target.samples[sample_map[i]]);
@@ -364,40 +391,46 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       result.timings_ms["zoomout"] = ms_since(zt);
       t = Clock::now();
     }
-    const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust, target.sqrt_area,
-                                       options.registration, cancel);
+    const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust,
+                                       target.sqrt_area, options.registration, cancel);
     result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
     result.alignment_cost = reg.alignment_cost();
     result.aligned = reg.deformed;
     result.timings_ms["registration"] = ms_since(t);
     t = Clock::now();
-    result.map = map_aligned_surfaces(source.mesh, reg.deformed, target.mesh, target.sqrt_area, options, &stats);
+    result.map = map_aligned_surfaces(source.mesh, reg.deformed, target.mesh, target.sqrt_area,
+                                      options, &stats);
     result.timings_ms["final assignment"] = ms_since(t);
   } else {
     result.aligned.resize(source.mesh.num_vertices(), 3);
-    for (int i = 0; i < source.mesh.num_vertices(); ++i) result.aligned.row(i) = target.mesh.V.row(result.map[i]);
+    for (int i = 0; i < source.mesh.num_vertices(); ++i)
+      result.aligned.row(i) = target.mesh.V.row(result.map[i]);
   }
   return result;
 }
 
 CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Mesh& target_mesh,
-                                           const Vertices& prior, const CorrespondenceOptions& options,
+                                           const Vertices& prior,
+                                           const CorrespondenceOptions& options,
                                            const CancelToken* cancel) {
-  if (!source.graph) throw std::runtime_error("correspond_from_prior: the source has no deformation graph");
+  if (!source.graph)
+    throw std::runtime_error("correspond_from_prior: the source has no deformation graph");
   CorrespondenceResult result;
   const double sqrt_area = std::sqrt(std::max(surface_area(target_mesh.V, target_mesh.F), 1e-300));
   auto t = Clock::now();
   RegistrationOptions registration = options.registration;
   registration.iterations = options.tracking_iterations;
-  const auto reg = register_nonrigid(source.mesh, *source.graph, target_mesh, prior,
-                                     Eigen::VectorXd::Ones(prior.rows()), sqrt_area, registration, cancel);
+  const auto reg =
+      register_nonrigid(source.mesh, *source.graph, target_mesh, prior,
+                        Eigen::VectorXd::Ones(prior.rows()), sqrt_area, registration, cancel);
   result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
   result.alignment_cost = reg.alignment_cost();
   result.aligned = reg.deformed;
   result.timings_ms["registration"] = ms_since(t);
   t = Clock::now();
   AssignmentStats stats;
-  result.map = map_aligned_surfaces(source.mesh, reg.deformed, target_mesh, sqrt_area, options, &stats);
+  result.map =
+      map_aligned_surfaces(source.mesh, reg.deformed, target_mesh, sqrt_area, options, &stats);
   result.embedding_residual = stats.mean_cost;
   result.timings_ms["final assignment"] = ms_since(t);
   return result;

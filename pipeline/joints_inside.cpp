@@ -8,7 +8,8 @@ namespace {
 constexpr double kMargin = 0.03;  // past the crossing, as a share of the way to the transfer
 }  // namespace
 
-int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred, const Mesh& surface) {
+int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred,
+                       const Mesh& surface) {
   const int J = static_cast<int>(global.size());
   if (surface.num_faces() == 0 || transferred.rows() != J) return 0;
   Vertices joints(J, 3);

@@ -14,6 +14,7 @@ namespace bsc {
 // For every joint outside `surface` whose transferred position is inside: moved towards
 // it to where the segment enters the surface, plus 3 % of the way as a margin.
 // Returns how many joints were moved.
-int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred, const Mesh& surface);
+int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred,
+                       const Mesh& surface);
 
 }  // namespace bsc

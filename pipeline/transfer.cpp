@@ -53,7 +53,8 @@ std::vector<std::vector<int>> joint_groups(const Skeleton& skeleton, const Verti
   const int J = skeleton.size();
   std::vector<std::vector<int>> groups(J);
   for (size_t i = 0; i < vertex_joint.size(); ++i)
-    if (vertex_joint[i] >= 0 && vertex_joint[i] < J) groups[vertex_joint[i]].push_back(static_cast<int>(i));
+    if (vertex_joint[i] >= 0 && vertex_joint[i] < J)
+      groups[vertex_joint[i]].push_back(static_cast<int>(i));
   const int n = static_cast<int>(source_V.rows());
   for (int j = 0; j < J; ++j) {
     if (static_cast<int>(groups[j].size()) >= options.min_group_size || n == 0) continue;
@@ -65,7 +66,8 @@ std::vector<std::vector<int>> joint_groups(const Skeleton& skeleton, const Verti
       return (source_V.row(a) - p).squaredNorm() < (source_V.row(b) - p).squaredNorm();
     });
     for (int k = 0; k < take; ++k)
-      if (std::find(groups[j].begin(), groups[j].end(), order[k]) == groups[j].end()) groups[j].push_back(order[k]);
+      if (std::find(groups[j].begin(), groups[j].end(), order[k]) == groups[j].end())
+        groups[j].push_back(order[k]);
   }
   return groups;
 }

@@ -67,11 +67,13 @@ TEST(Correspondence, RigidlyMovedScaledAndRenumberedCopyMapsBack) {
   std::shuffle(order.begin(), order.end(), rng);  // order[new] = old
   std::vector<int> new_index(m.num_vertices());
   for (int k = 0; k < m.num_vertices(); ++k) new_index[order[k]] = k;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   Mesh moved;
   moved.V.resize(m.V.rows(), 3);
   for (int k = 0; k < m.num_vertices(); ++k)
-    moved.V.row(k) = (2.3 * R * m.V.row(order[k]).transpose() + Eigen::Vector3d(4, -1, 7)).transpose();
+    moved.V.row(k) =
+        (2.3 * R * m.V.row(order[k]).transpose() + Eigen::Vector3d(4, -1, 7)).transpose();
   moved.F = m.F;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) moved.F(f, c) = new_index[m.F(f, c)];
@@ -122,8 +124,8 @@ void expect_retriangulated_target_maps(const Mesh& source, const Mesh& pose, int
   const auto r = run(source, coarse.mesh);
   expect_dense(r, source, coarse.mesh);
   const MapError e = error_of(coarse.mesh, r.map, coarse.nearest);
-  std::cout << "[ info ] decimated target (" << coarse.mesh.num_vertices() << " vertices): mean error " << e.mean
-            << ", under 0.10: " << e.under_010 << "\n";
+  std::cout << "[ info ] decimated target (" << coarse.mesh.num_vertices()
+            << " vertices): mean error " << e.mean << ", under 0.10: " << e.under_010 << "\n";
   EXPECT_FALSE(e.failed);
   EXPECT_LT(e.mean, 0.05);
   EXPECT_GT(e.under_010, 0.9);

@@ -28,7 +28,8 @@ fs::path some_frames(const test::TempDir& dir) {
   return frames;
 }
 
-nlohmann::json evaluate(const fs::path& out, const fs::path& truth, const std::vector<std::string>& extra = {}) {
+nlohmann::json evaluate(const fs::path& out, const fs::path& truth,
+                        const std::vector<std::string>& extra = {}) {
   std::vector<std::string> args = {"eval-rig", out.string(), "--truth", truth.string(), "--json"};
   args.insert(args.end(), extra.begin(), extra.end());
   const auto r = test::run_bsc(args, 300);
@@ -40,11 +41,12 @@ TEST(RigJob, BundledWalkGivesOneConsistentSkeletonAndARigThatReproducesIt) {
   test::TempDir dir;
   const fs::path frames = some_frames(dir);
   const fs::path out = dir / "out";
-  const auto r = test::run_bsc({"rig", "--quiet", "--source", (frames / "frame_000.obj").string(), "--frames",
-                                frames.string(), "--out", out.string()},
+  const auto r = test::run_bsc({"rig", "--quiet", "--source", (frames / "frame_000.obj").string(),
+                                "--frames", frames.string(), "--out", out.string()},
                                600);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* file : {"skeletons.json", "report.json", "rig.glb"}) EXPECT_TRUE(fs::exists(out / file)) << file;
+  for (const char* file : {"skeletons.json", "report.json", "rig.glb"})
+    EXPECT_TRUE(fs::exists(out / file)) << file;
   const auto skeletons = nlohmann::json::parse(test::read_text(out / "skeletons.json"));
   const size_t joints = skeletons["joints"].size();
   ASSERT_GE(joints, 15u);
@@ -72,18 +74,19 @@ TEST(RigJob, GivenCesiumSkeletonLandsOnTheTrueJoints) {
   BSC_REQUIRE_SHARED(truth_joints, "cesiumman/ground_truth_joints.json");
   test::TempDir dir;
   const fs::path out = dir / "out";
-  const auto r = test::run_bsc({"rig", "--quiet", "--source", (bundled_frames() / "frame_000.obj").string(),
-                                "--frames", bundled_frames().string(), "--source-skeleton", skeleton.string(),
-                                "--out", out.string()},
-                               600);
+  const auto r = test::run_bsc(
+      {"rig", "--quiet", "--source", (bundled_frames() / "frame_000.obj").string(), "--frames",
+       bundled_frames().string(), "--source-skeleton", skeleton.string(), "--out", out.string()},
+      600);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto skeletons = nlohmann::json::parse(test::read_text(out / "skeletons.json"));
   ASSERT_EQ(skeletons["joints"].size(), 19u);
-  EXPECT_EQ(skeletons["joints"][0]["name"], nlohmann::json::parse(test::read_text(skeleton))["joints"][0]["name"]);
+  EXPECT_EQ(skeletons["joints"][0]["name"],
+            nlohmann::json::parse(test::read_text(skeleton))["joints"][0]["name"]);
   const auto e = evaluate(out, bundled_frames(), {"--joints", truth_joints.string()});
   std::cout << "[ info ] joint error " << e["joint_error_body_height_mean"].get<double>() * 100
-            << " % of the body height, skinning RMSE " << e["skinning_rmse_percent_of_diagonal"].get<double>()
-            << " % of the diagonal\n";
+            << " % of the body height, skinning RMSE "
+            << e["skinning_rmse_percent_of_diagonal"].get<double>() << " % of the diagonal\n";
   EXPECT_LE(e["joint_error_body_height_mean"].get<double>(), 0.02);  // the bound
   EXPECT_GE(e["inside_rate"].get<double>(), 0.95);
 }

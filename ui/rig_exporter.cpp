@@ -34,7 +34,8 @@ bool RigExporter::start(std::shared_ptr<const SourceResult> source,
       cancel->throw_if_cancelled();
       if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
       export_rig_gltf(rig, out);
-      set_status("wrote " + out.string() + " (" + std::to_string(rig.frames.size()) + " frames)", true);
+      set_status("wrote " + out.string() + " (" + std::to_string(rig.frames.size()) + " frames)",
+                 true);
     } catch (const Cancelled&) {
       set_status("export cancelled; nothing was written", false);
     } catch (const std::exception& e) {
