@@ -8,6 +8,10 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <cstdlib>
+#include <climits>
+#include <cerrno>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -301,6 +305,40 @@ bool is_supported_mesh_extension(const std::string& extension) {
   return std::find(all.begin(), all.end(), extension) != all.end();
 }
 
+// OpenMesh's ASCII PLY reader keeps reading from a failed stream when a number does not
+// parse (an integer beyond int range, a stray word), and then takes garbage list counts
+// and allocates without bound (found by fuzzing). Every token of the body must be a
+// number, integers within int range, before it gets the file.
+static void check_ply_ascii_body(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.find("format ascii") == std::string::npos) return;
+  const auto end = text.find("end_header");
+  if (end == std::string::npos) return;  // the header check has refused it already
+  const char* p = text.data() + end + 10;
+  const char* const last = text.data() + text.size();
+  while (p < last) {
+    while (p < last && std::isspace(static_cast<unsigned char>(*p))) ++p;
+    const char* start = p;
+    while (p < last && !std::isspace(static_cast<unsigned char>(*p))) ++p;
+    if (start == p) break;
+    const std::string token(start, p);
+    char* parsed = nullptr;
+    errno = 0;
+    const bool integer = token.find_first_not_of("+-0123456789") == std::string::npos;
+    if (integer) {
+      const long long value = std::strtoll(token.c_str(), &parsed, 10);
+      if (errno == ERANGE || parsed != token.c_str() + token.size() || std::llabs(value) > INT_MAX)
+        throw InputError(path.string(), "not a valid .ply file: the integer '" + token.substr(0, 24) +
+                                            "' is out of range");
+    } else {
+      std::strtod(token.c_str(), &parsed);
+      if (parsed != token.c_str() + token.size())
+        throw InputError(path.string(), "not a valid .ply file: '" + token.substr(0, 24) + "' is not a number");
+    }
+  }
+}
+
 RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices) {
   max_vertices = std::clamp<long long>(max_vertices, 1, kMaxFileVertices);
   std::error_code ec;
@@ -332,6 +370,7 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
   }
   if (ext == "xyz") return read_xyz(path, max_vertices);
   if (ext == "obj") check_obj_counts(path, max_vertices);
+  if (ext == "ply") check_ply_ascii_body(path);
   if (ext == "off" || ext == "obj") {
     RawMesh raw = ext == "obj"                                          ? read_obj(path, max_vertices)
                   : first_line.find("BINARY") == std::string::npos ? read_off_ascii(path, max_vertices)

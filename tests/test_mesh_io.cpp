@@ -206,6 +206,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"fuzz_binary_off_hang.off", "no vertices"},
                       BadFile{"fuzz_obj_abort.obj", "bad face corner"},
                       BadFile{"fuzz_ply_header_loop.ply", "not text"},
+                      BadFile{"fuzz_ply_huge_index.ply", "out of range"},
                       BadFile{"nan.obj", "non-finite"}, BadFile{"inf.off", "non-finite"},
                       BadFile{"index_out_of_range.obj", "index_out_of_range"},
                       BadFile{"negative_index.off", "index_out_of_range"},

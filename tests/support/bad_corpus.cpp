@@ -44,6 +44,7 @@ const std::vector<BadMesh>& unusable_meshes() {
       {"fuzz_binary_off_hang.off", "no vertices"},
       {"fuzz_obj_abort.obj", "bad face corner"},
       {"fuzz_ply_header_loop.ply", "not text"},
+      {"fuzz_ply_huge_index.ply", "out of range"},
   };
   return files;
 }
