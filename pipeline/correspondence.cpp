@@ -130,6 +130,25 @@ std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deform
 
 }  // namespace
 
+void find_base_points(ShapeFeatures& f, const CorrespondenceOptions& options) {
+  const auto& bp = options.base_points;
+  f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area,
+                                 bp.max_points, bp.min_prominence);
+  const int m = static_cast<int>(f.base.vertices.size());
+  f.base_distances = f.heat->distances(f.base.vertices) / f.sqrt_area;
+  f.base.descriptors.resize(m, f.sihks.cols());
+  f.base.geodesics.resize(m, m);
+  for (int a = 0; a < m; ++a) {
+    f.base.descriptors.row(a) = f.sihks.row(f.base.vertices[a]);
+    for (int b = 0; b < m; ++b)
+      f.base.geodesics(a, b) =
+          0.5 * (f.base_distances(f.base.vertices[a], b) + f.base_distances(f.base.vertices[b], a));
+  }
+  // The shape's own left/right symmetry on its base points: the best self-matching other
+  // than the identity, accepted when it preserves the geodesics about as well.
+  f.base_symmetry = base_point_symmetry(f.base, options.symmetry_max_distortion);
+}
+
 ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool as_source,
                              const CancelToken* cancel) {
   ShapeFeatures f;
@@ -158,22 +177,7 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   check(cancel);
 
   t = Clock::now();
-  const auto& bp = options.base_points;
-  f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area,
-                                 bp.max_points, bp.min_prominence);
-  const int m = static_cast<int>(f.base.vertices.size());
-  f.base_distances = f.heat->distances(f.base.vertices) / f.sqrt_area;
-  f.base.descriptors.resize(m, f.sihks.cols());
-  f.base.geodesics.resize(m, m);
-  for (int a = 0; a < m; ++a) {
-    f.base.descriptors.row(a) = f.sihks.row(f.base.vertices[a]);
-    for (int b = 0; b < m; ++b)
-      f.base.geodesics(a, b) =
-          0.5 * (f.base_distances(f.base.vertices[a], b) + f.base_distances(f.base.vertices[b], a));
-  }
-  // The shape's own left/right symmetry on its base points: the best self-matching other
-  // than the identity, accepted when it preserves the geodesics about as well.
-  f.base_symmetry = base_point_symmetry(f.base, options.symmetry_max_distortion);
+  find_base_points(f, options);
   f.timings_ms["base points"] = ms_since(t);
   check(cancel);
 

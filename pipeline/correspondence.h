@@ -80,6 +80,11 @@ struct ShapeFeatures {
   std::map<std::string, double> timings_ms;
 };
 
+// Base points of a shape whose SIHKS, summary, geodesics and sqrt_area are set: the
+// summary's local maxima, their distances, descriptors, pairwise geodesics and the
+// shape's own left/right symmetry on them (mesh and point-set features alike).
+void find_base_points(ShapeFeatures& f, const CorrespondenceOptions& options);
+
 // as_source: also build what only the source of a correspondence needs (the deformation graph).
 ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool as_source,
                              const CancelToken* cancel = nullptr);
