@@ -13,6 +13,7 @@ option(BSC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BSC_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(BSC_BUILD_VIEWER "Build the OpenGL engine and the viewer" ON)
 option(BSC_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
+option(BSC_PRECOMPILE_HEADERS "Precompile Eigen and standard headers (faster builds)" ON)
 set(BSC_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
 set(BSC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Development data beside the checkout (tests skip when it is absent)")

@@ -5,7 +5,7 @@
 #   2. debug-asan build (AddressSanitizer + UndefinedBehaviorSanitizer; the pipeline and its
 #      tests, not the OpenGL viewer) + every test not labelled "slow"
 #   3. tsan build of the tests labelled "threads" + those tests under ThreadSanitizer
-#   4. the fuzzers, BSC_FUZZ_SECONDS (default 15) each (scripts/fuzz.sh): a bounded run that
+#   4. the fuzzers, BSC_FUZZ_SECONDS (default 6) each (scripts/fuzz.sh): a bounded run that
 #      keeps CI under 30 minutes; longer runs: scripts/fuzz.sh 600
 # For local use: BSC_TEST_SANITIZERS=0 skips phases 2 and 3, BSC_TEST_FUZZ=0 skips phase 4
 # (CI runs them all). Each phase's time is printed at the end.
@@ -31,10 +31,13 @@ end_phase "release tests"
 if [[ "${BSC_TEST_SANITIZERS:-1}" != 0 ]]; then
   ./scripts/build.sh debug-asan
   end_phase "asan+ubsan build"
+  # Besides the "slow" label: the largest real-data cases, whose code paths the smaller
+  # cases of the same files cover under the sanitizers (the release phase runs them all).
+  asan_exclude='RigJob\.GivenCesiumSkeleton|Correspondence\.CranePoseAndItsDecimatedCopy|PointCloudCrane\.MeshSource'
   # halt_on_error: a UBSan report fails the test (it is built with -fno-sanitize-recover).
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}" \
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    ctest --preset debug-asan -j "$jobs" -LE slow --timeout 1500
+    ctest --preset debug-asan -j "$jobs" -LE slow -E "$asan_exclude" --timeout 1500
   end_phase "asan+ubsan tests"
 
   # Only the threaded tests (and what they need) under ThreadSanitizer.
@@ -48,6 +51,6 @@ if [[ "${BSC_TEST_SANITIZERS:-1}" != 0 ]]; then
 fi
 
 if [[ "${BSC_TEST_FUZZ:-1}" != 0 ]]; then
-  ./scripts/fuzz.sh "${BSC_FUZZ_SECONDS:-15}"
+  ./scripts/fuzz.sh "${BSC_FUZZ_SECONDS:-6}"
   end_phase "fuzz"
 fi

@@ -10,6 +10,12 @@ target_compile_definitions(bsc_test_support PUBLIC
   BSC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   BSC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   BSC_CLI_PATH="$<TARGET_FILE:bsc>")
+# GoogleTest, Eigen and the standard headers, parsed once and reused by every test executable.
+if(BSC_PRECOMPILE_HEADERS)
+  target_precompile_headers(bsc_test_support PRIVATE
+    <algorithm> <cmath> <filesystem> <functional> <string> <vector>
+    <Eigen/Core> <Eigen/Geometry> <Eigen/Sparse> <gtest/gtest.h>)
+endif()
 
 # Real-client checks of exported glTF (tests/gltf, test_gltf_clients): also run them on every
 # .glb in this directory (or in the BSC_GLTF_CHECK_DIR environment variable of `ctest`).
@@ -26,6 +32,9 @@ foreach(source ${BSC_TEST_SOURCES})
   endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE bsc_test_support GTest::gtest_main)
+  if(BSC_PRECOMPILE_HEADERS)
+    target_precompile_headers(${name} REUSE_FROM bsc_test_support)
+  endif()
   if(name MATCHES "engine")
     target_link_libraries(${name} PRIVATE bsc_engine)
   endif()

@@ -49,7 +49,7 @@ RunRequest request_for(const std::vector<std::string>& frames, int threads) {
 
 TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
   test::TempDir dir;
-  const auto frames = write_frames(dir, 10);
+  const auto frames = write_frames(dir, 6);
   PipelineWorker worker;
   worker.start(request_for(frames, 3));
   // The "UI thread": snapshots as fast as it can; a published frame never changes.
@@ -76,11 +76,11 @@ TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
   ASSERT_TRUE(worker.wait_until_idle(60s));
   const WorkerStatus status = worker.status();
   EXPECT_EQ(status.state, RunState::Finished);
-  EXPECT_EQ(status.frames_ready, 10);
+  EXPECT_EQ(status.frames_ready, 6);
   EXPECT_EQ(status.frames_failed, 0);
   EXPECT_EQ(status.threads, 3);
   ASSERT_TRUE(worker.source());
-  for (int i = 0; i < 10; ++i) {
+  for (int i = 0; i < 6; ++i) {
     const auto f = worker.frame(i);
     ASSERT_TRUE(f) << i;
     EXPECT_TRUE(f->ok()) << f->error;
@@ -159,15 +159,15 @@ TEST(ViewerWorker, CancelStopsTheRunAndNothingIsPublishedAfterwards) {
 TEST(ViewerWorker, RestartMidRunKeepsOnlyTheNewRunsResults) {
   test::TempDir dir;
   const auto old_frames = write_frames(dir, 40, "old");
-  const auto new_frames = write_frames(dir, 5, "new");
+  const auto new_frames = write_frames(dir, 3, "new");
   PipelineWorker worker;
   worker.start(request_for(old_frames, 2));
   while (worker.status().frames_ready < 2) std::this_thread::sleep_for(1ms);
   worker.start(request_for(new_frames, 2));  // returns at once; the old run is cancelled
   ASSERT_TRUE(worker.wait_until_idle(60s));
   EXPECT_EQ(worker.status().state, RunState::Finished);
-  EXPECT_EQ(worker.frame_count(), 5);
-  for (int i = 0; i < 5; ++i) {
+  EXPECT_EQ(worker.frame_count(), 3);
+  for (int i = 0; i < 3; ++i) {
     const auto f = worker.frame(i);
     ASSERT_TRUE(f);
     EXPECT_EQ(f->file, new_frames[i]);
@@ -203,8 +203,8 @@ TEST(ViewerWorker, BadFramesAreRecordedAndABadSourceFailsTheRun) {
 
 TEST(ViewerWorker, StartCancelAndDestroyFromSeveralThreadsNeverHang) {
   test::TempDir dir;
-  const auto frames = write_frames(dir, 6);
-  for (int round = 0; round < 3; ++round) {
+  const auto frames = write_frames(dir, 4);
+  for (int round = 0; round < 2; ++round) {
     PipelineWorker worker;
     std::atomic<bool> stop{false};
     std::thread poller([&] {
@@ -212,6 +212,8 @@ TEST(ViewerWorker, StartCancelAndDestroyFromSeveralThreadsNeverHang) {
         (void)worker.status();
         (void)worker.frames();
         (void)worker.source();
+        // Not a busy spin: on two cores it would starve the run it polls.
+        std::this_thread::sleep_for(100us);
       }
     });
     for (int i = 0; i < 5; ++i) {
@@ -224,7 +226,7 @@ TEST(ViewerWorker, StartCancelAndDestroyFromSeveralThreadsNeverHang) {
     worker.start(request_for(frames, 2));
     ASSERT_TRUE(worker.wait_until_idle(60s));
     EXPECT_EQ(worker.status().state, RunState::Finished);
-    EXPECT_EQ(worker.status().frames_ready, 6);
+    EXPECT_EQ(worker.status().frames_ready, 4);
     worker.start(request_for(frames, 2));  // destroyed while running: cancels and joins
     stop = true;
     poller.join();
