@@ -146,6 +146,24 @@ void BM_Spectrum(benchmark::State& state) {
 BENCHMARK(BM_Spectrum)->ArgsProduct({{0, 1, 2, 3}, {100}, {8}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Spectrum)->ArgsProduct({{1}, {30, 50, 100}, {0, 8}})->Unit(benchmark::kMillisecond);
 
+// 100 eigenpairs with the factorisation's fill-reducing ordering forced. Arg 1: ordering
+// (0 AMD, 1 METIS, 2 CHOLMOD's default); counts the factor's non-zeros.
+void BM_SpectrumOrdering(benchmark::State& state) {
+  const auto* m = mesh_for(state);
+  if (!m) return;
+  bsc::OperatorOptions oo;
+  oo.cholesky.ordering = static_cast<bsc::CholeskyOrdering>(state.range(1));
+  const auto ops = bsc::mesh_operators(m->V, m->F, oo);
+  bsc::Spectrum s;
+  for (auto _ : state) {
+    s = bsc::laplace_spectrum(ops, 100);
+    benchmark::DoNotOptimize(s.values.data());
+  }
+  state.counters["nnz(factor)"] = static_cast<double>(ops.shifted.factor_nonzeros());
+  state.counters["solves"] = s.solves;
+}
+BENCHMARK(BM_SpectrumOrdering)->ArgsProduct({{1, 2, 3}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+
 void BM_Sihks(benchmark::State& state) {
   const auto* m = mesh_for(state);
   if (!m) return;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "geodesics.h"
@@ -307,27 +308,37 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
                             orientation_features(target.mesh, target_gradients, h.t_cols, h.pairs),
                             options.orientation_weight)};
   };
-  std::vector<std::vector<int>> quick_maps(
-      candidates.size());  // nearest maps of the tried hypotheses
+  // The chosen hypothesis's trial registration, which the full registration continues.
+  std::optional<RegistrationResult> chosen_trial;
   if (source.graph && shortlist.size() > 1) {
     std::vector<double> cost(shortlist.size());
+    std::vector<RegistrationResult> trials(shortlist.size());
     RegistrationOptions quick = options.registration;
     quick.iterations = options.hypothesis_iterations;
-    quick.stride = options.hypothesis_stride;
+    quick.stride = std::max(1, source.mesh.num_vertices() / std::max(1, options.hypothesis_vertices));
+    // A trial fits only every stride-th vertex: only those need the quick map (a nearest
+    // neighbour in the embedding, the costliest step of a trial).
+    const int n = source.mesh.num_vertices(), stride = std::max(1, quick.stride);
+    std::vector<int> active;
+    for (int i = 0; i < n; i += stride) active.push_back(i);
+    Eigen::VectorXd trust = Eigen::VectorXd::Zero(n);
+    for (int i : active) trust[i] = 1;
     for (size_t k = 0; k < shortlist.size(); ++k) {
       const auto [Es, Et] = embedding(candidates[shortlist[k]]);
-      const auto& quick_map = quick_maps[shortlist[k]] = nearest_assignment(Es, Et);
-      Vertices prior(quick_map.size(), 3);
-      for (size_t i = 0; i < quick_map.size(); ++i) prior.row(i) = target.mesh.V.row(quick_map[i]);
-      const auto reg =
-          register_nonrigid(source.mesh, *source.graph, target.mesh, prior,
-                            Eigen::VectorXd::Ones(prior.rows()), target.sqrt_area, quick, cancel);
-      cost[k] = reg.alignment_cost();
+      Eigen::MatrixXd Es_active(active.size(), Es.cols());
+      for (size_t r = 0; r < active.size(); ++r) Es_active.row(r) = Es.row(active[r]);
+      const auto quick_map = nearest_assignment(Es_active, Et);
+      Vertices prior = Vertices::Zero(n, 3);
+      for (size_t r = 0; r < active.size(); ++r) prior.row(active[r]) = target.mesh.V.row(quick_map[r]);
+      trials[k] = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust,
+                                    target.sqrt_area, quick, cancel);
+      cost[k] = trials[k].alignment_cost();
       if (std::getenv("BSC_DEBUG_HYPOTHESES"))
         std::fprintf(stderr, "  shortlisted %d: alignment %.5f\n", shortlist[k], cost[k]);
     }
     const size_t best = std::min_element(cost.begin(), cost.end()) - cost.begin();
     chosen = shortlist[best];
+    chosen_trial = std::move(trials[best]);
     chosen_cost = cost[best];
     rival_cost = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < cost.size(); ++k)
@@ -350,17 +361,21 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
 
   // First dense map: distances to the matched base points plus orientation features, as
   // a min-cost flow (the paper's map). When the registration follows, its prior need not
-  // be bijective: the chosen hypothesis's nearest map (already made when it was tried) does.
+  // be bijective: the chosen hypothesis's nearest map does, and when that hypothesis was
+  // tried, its trial's deformed source (already on the target, and smooth) is the prior.
   t = Clock::now();
   const bool refine = options.register_surfaces && source.graph;
-  const auto [Es, Et] = embedding(c);
+  const bool continue_trial = refine && chosen_trial && !options.flow_prior &&
+                              !options.spectral_refinement;
   AssignmentStats stats;
-  if (refine && !options.flow_prior) {
-    result.map =
-        quick_maps[chosen].empty() ? nearest_assignment(Es, Et) : std::move(quick_maps[chosen]);
-  } else {
-    result.map = min_cost_assignment(Es, Et, options.assignment, &stats);
-    result.embedding_residual = stats.mean_cost;
+  if (!continue_trial) {
+    const auto [Es, Et] = embedding(c);
+    if (refine && !options.flow_prior) {
+      result.map = nearest_assignment(Es, Et);
+    } else {
+      result.map = min_cost_assignment(Es, Et, options.assignment, &stats);
+      result.embedding_residual = stats.mean_cost;
+    }
   }
   result.timings_ms["assignment"] = ms_since(t);
   check(cancel);
@@ -372,7 +387,11 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     const int n = source.mesh.num_vertices();
     Vertices prior(n, 3);
     Eigen::VectorXd trust = Eigen::VectorXd::Ones(n);
-    for (int i = 0; i < n; ++i) prior.row(i) = target.mesh.V.row(result.map[i]);
+    if (continue_trial) {
+      prior = chosen_trial->deformed;
+    } else {
+      for (int i = 0; i < n; ++i) prior.row(i) = target.mesh.V.row(result.map[i]);
+    }
     if (options.spectral_refinement && !source.samples.empty() && !target.samples.empty()) {
       // ZoomOut on the samples; its map becomes the registration's prior (samples only).
       const auto zt = Clock::now();
@@ -395,8 +414,11 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       result.timings_ms["zoomout"] = ms_since(zt);
       t = Clock::now();
     }
+    // Continuing a trial starts from a placement already on the target: fewer steps.
+    RegistrationOptions registration = options.registration;
+    if (continue_trial) registration.iterations = options.tracking_iterations;
     const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust,
-                                       target.sqrt_area, options.registration, cancel);
+                                       target.sqrt_area, registration, cancel);
     result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
     result.alignment_cost = reg.alignment_cost();
     result.aligned = reg.deformed;

@@ -43,7 +43,10 @@ struct CorrespondenceOptions {
   // chosen hypothesis's nearest map (measured on 11 crane frames: mean error 0.0183 vs
   // 0.0185 without it, for 0.2 s more per frame).
   bool flow_prior = false;
-  int hypothesis_stride = 4;       // every 4th vertex takes part in the hypothesis registrations
+  // About this many source vertices (every n / hypothesis_vertices-th) take part in each
+  // hypothesis registration: fewer make a 2k-vertex body's left/right call unreliable
+  // (measured: 390 of 2338 vertices failed it, 585 did not; crane: 1667 of 10k as good as all).
+  int hypothesis_vertices = 1600;
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
   double symmetry_max_distortion = 0.05;
@@ -51,7 +54,9 @@ struct CorrespondenceOptions {
   // read the final map off the aligned surfaces.
   bool register_surfaces = true;
   RegistrationOptions registration;
-  int tracking_iterations = 10;    // registration steps from a known placement (correspond_from_prior)
+  // Registration steps from a known placement: the chosen hypothesis's trial (continued by
+  // the full registration), or a neighbouring frame (correspond_from_prior).
+  int tracking_iterations = 10;
   // Spectral refinement (ZoomOut) of the BSC map on samples, before the registration.
   bool spectral_refinement = false;  // off: measured not to lower the error after registration
   int source_samples = 2000;       // farthest-point samples of the source

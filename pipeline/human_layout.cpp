@@ -109,7 +109,7 @@ HumanLayout find_human_layout(SkeletonGraph& g, const Vertices& original) {
     std::vector<int> by_length = {0, 1, 2, 3, 4};
     std::sort(by_length.begin(), by_length.end(), [&](int a, int b) { return limb[a] > limb[b]; });
     leg_a = by_length[0], leg_b = by_length[1];
-    h.notes.push_back("the legs do not meet at one node; took the two longest limbs");
+    h.notes.emplace_back("the legs do not meet at one node; took the two longest limbs");
   }
   const int feet[2] = {ends[leg_a], ends[leg_b]};
   std::vector<int> rest;

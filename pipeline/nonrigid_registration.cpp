@@ -198,7 +198,12 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
     int paired = 0;
     for (int i : active) {
       const Eigen::Vector3d xi = x.row(i).transpose();
-      target_tree.nearest(xi.data(), 4, idx, d2);
+      // The nearest point nearly always has a compatible normal: look further (4 nearest)
+      // only when it does not.
+      target_tree.nearest(xi.data(), 1, idx, d2);
+      if (!idx.empty() && std::sqrt(d2[0]) <= max_d &&
+          target_normals.row(idx[0]).dot(normals.row(i)) < options.min_normal_dot)
+        target_tree.nearest(xi.data(), 4, idx, d2);
       closest_weight[i] = 0;
       for (size_t c = 0; c < idx.size(); ++c) {
         const int j = idx[c];

@@ -5,3 +5,8 @@ set_target_properties(bsc_flow PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_C
 target_include_directories(bsc_flow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bsc_flow SYSTEM PRIVATE ${LEMON_INCLUDE_DIRS})
 target_link_libraries(bsc_flow PRIVATE ${LEMON_LIBRARIES})
+# GCC 12 at -O3 reports LEMON's ArrayMap (default-constructed arcs, in LEMON's headers) as
+# maybe used uninitialised once inlined here: a false positive in code that is not ours.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(min_cost_flow.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+endif()
