@@ -315,7 +315,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     std::vector<RegistrationResult> trials(shortlist.size());
     RegistrationOptions quick = options.registration;
     quick.iterations = options.hypothesis_iterations;
-    quick.stride = std::max(1, source.mesh.num_vertices() / std::max(1, options.hypothesis_vertices));
+    quick.stride =
+        std::max(1, source.mesh.num_vertices() / std::max(1, options.hypothesis_vertices));
     // A trial fits only every stride-th vertex: only those need the quick map (a nearest
     // neighbour in the embedding, the costliest step of a trial).
     const int n = source.mesh.num_vertices(), stride = std::max(1, quick.stride);
@@ -329,7 +330,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       for (size_t r = 0; r < active.size(); ++r) Es_active.row(r) = Es.row(active[r]);
       const auto quick_map = nearest_assignment(Es_active, Et);
       Vertices prior = Vertices::Zero(n, 3);
-      for (size_t r = 0; r < active.size(); ++r) prior.row(active[r]) = target.mesh.V.row(quick_map[r]);
+      for (size_t r = 0; r < active.size(); ++r)
+        prior.row(active[r]) = target.mesh.V.row(quick_map[r]);
       trials[k] = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust,
                                     target.sqrt_area, quick, cancel);
       cost[k] = trials[k].alignment_cost();
@@ -365,8 +367,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   // tried, its trial's deformed source (already on the target, and smooth) is the prior.
   t = Clock::now();
   const bool refine = options.register_surfaces && source.graph;
-  const bool continue_trial = refine && chosen_trial && !options.flow_prior &&
-                              !options.spectral_refinement;
+  const bool continue_trial =
+      refine && chosen_trial && !options.flow_prior && !options.spectral_refinement;
   AssignmentStats stats;
   if (!continue_trial) {
     const auto [Es, Et] = embedding(c);
