@@ -150,6 +150,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
   }
   cancel.throw_if_cancelled();
   if (progress) progress({"temporal consistency", 0, 1});
+  summary.recovered = recover_failed_frames(*source, frames, options, cancel);
   summary.temporally_repaired = repair_temporal_consistency(*source, frames, options, cancel);
   if (progress) progress({"temporal consistency", 1, 1});
 
@@ -203,6 +204,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
     report["quality"]["bone_length_cv_max"] = cv.max_cv;
     report["quality"]["inside_rate"] = inside_rate;
   }
+  for (int f : summary.recovered) report["recovered_from_neighbours"].push_back(frames[f]->file);
   for (int f : summary.temporally_repaired) report["temporally_repaired"].push_back(frames[f]->file);
   cancel.throw_if_cancelled();
   const auto skeletons_path = input.out_dir / "skeletons.json";

@@ -19,6 +19,8 @@ struct RigJobSummary {
   int frames_total = 0;
   int frames_done = 0;
   std::vector<std::string> skipped;  // "file: problem" per skipped frame
+  std::vector<int>
+      recovered;  // failed frames found by tracking from a neighbour (temporal_consistency.h)
   std::vector<int> temporally_repaired;  // frames redone from their neighbour (temporal_consistency.h)
   double wall_seconds = 0;
   std::vector<std::string> written;  // paths written

@@ -20,6 +20,51 @@ double placement_jump(const FrameResult& a, const FrameResult& b) {
   return d[q] / std::sqrt(surface_area(surface.V, surface.F));
 }
 
+std::vector<int> recover_failed_frames(const SourceResult& source,
+                                       std::vector<std::shared_ptr<const FrameResult>>& frames,
+                                       const JobOptions& options, const CancelToken& cancel,
+                                       const TemporalOptions& temporal) {
+  const int n = static_cast<int>(frames.size());
+  auto finished = [&](int k) {
+    return frames[k] && frames[k]->ok() && frames[k]->aligned.rows() > 0;
+  };
+  auto cost = [](const FrameResult& r) {
+    auto it = r.quality.find("alignment_cost");
+    return it == r.quality.end() ? 0.0 : it->second;
+  };
+  std::vector<char> failed(n, 0);
+  std::vector<double> costs;
+  for (int k = 0; k < n; ++k) {
+    failed[k] = frames[k] && !frames[k]->ok() && frames[k]->mesh.num_vertices() > 0;
+    if (finished(k)) costs.push_back(cost(*frames[k]));
+  }
+  if (costs.empty()) return {};
+  // The sequence's typical alignment: a frame's own neighbour may align unusually well.
+  std::nth_element(costs.begin(), costs.begin() + costs.size() / 2, costs.end());
+  const double accept =
+      temporal.recovery_cost_ratio * costs[costs.size() / 2] + temporal.cost_margin;
+  auto try_from = [&](int k, int neighbour) {
+    cancel.throw_if_cancelled();
+    auto tracked = track_frame(source, *frames[neighbour], *frames[k], options, cancel);
+    if (std::getenv("BSC_DEBUG_TEMPORAL"))
+      std::fprintf(stderr, "recover %d from %d: %s cost %.5f (accepted up to %.5f)\n", k, neighbour,
+                   tracked->ok() ? "ok" : tracked->error.c_str(), cost(*tracked), accept);
+    if (!tracked->ok() || cost(*tracked) > accept) return;
+    if (!frames[k]->ok() || cost(*tracked) < cost(*frames[k])) frames[k] = tracked;
+  };
+  // Forward from the previous frame, then backward from the next one (a failure at the
+  // start, or a better start than the previous frame gave); a recovered frame serves the
+  // next one.
+  for (int k = 1; k < n; ++k)
+    if (failed[k] && finished(k - 1)) try_from(k, k - 1);
+  for (int k = n - 2; k >= 0; --k)
+    if (failed[k] && finished(k + 1)) try_from(k, k + 1);
+  std::vector<int> recovered;
+  for (int k = 0; k < n; ++k)
+    if (failed[k] && frames[k]->ok()) recovered.push_back(k);
+  return recovered;
+}
+
 std::vector<int> repair_temporal_consistency(const SourceResult& source,
                                              std::vector<std::shared_ptr<const FrameResult>>& frames,
                                              const JobOptions& options, const CancelToken& cancel,

@@ -22,10 +22,25 @@ struct TemporalOptions {
   // margin is also redone (a partly wrong map jumps less but aligns worse).
   double cost_ratio = 1.5;
   double cost_margin = 0.002;
+  // A failed frame found by tracking is kept when it aligns within this ratio of the
+  // sequence's median alignment cost (+ cost_margin).
+  double recovery_cost_ratio = 2.0;
 };
 
 // Upper-quartile displacement of the source's placement between two frames, / sqrt(area of b).
 double placement_jump(const FrameResult& a, const FrameResult& b);
+
+// Frames whose correspondence failed (e.g. no consistent base-point matching on a sparse
+// point set) but whose geometry loaded are tried again by tracking from the nearest
+// finished frame before or after them (a recovered frame serves the next one; the better
+// of the two starts is kept); kept when it aligns about as well as the sequence's frames
+// usually do (recovery_cost_ratio x their median alignment cost + cost_margin). A frame
+// that does not is left as it was (skipped).
+// Returns the indices recovered.
+std::vector<int> recover_failed_frames(const SourceResult& source,
+                                       std::vector<std::shared_ptr<const FrameResult>>& frames,
+                                       const JobOptions& options, const CancelToken& cancel,
+                                       const TemporalOptions& temporal = {});
 
 // Repairs `frames` (in sequence order) in place; returns the indices of the frames redone.
 std::vector<int> repair_temporal_consistency(const SourceResult& source,

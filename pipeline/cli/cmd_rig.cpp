@@ -55,6 +55,11 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       const auto summary = run_rig_job(input, options, interrupt_token(), progress.callback());
       progress.finish();
       for (const auto& skipped : summary.skipped) std::cerr << "bsc rig: skipped " << skipped << '\n';
+      if (!summary.recovered.empty())
+        std::cerr
+            << "bsc rig: " << summary.recovered.size()
+            << " frame(s) whose own correspondence failed were found from a neighbouring frame"
+               " (report.json: recovered_from_neighbours)\n";
       std::cout << "rigged " << summary.frames_done << " of " << summary.frames_total << " frames in "
                 << summary.wall_seconds << " s\n";
       for (const auto& path : summary.written) std::cout << "  wrote " << path << '\n';
