@@ -231,10 +231,11 @@ Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<c
     }
   }
   if (options.joints_inside) {
+    const std::vector<int> parents = source.skeleton.parents();
     parallel_for(static_cast<int>(used.size()), options.threads, [&](int t) {
       const FrameResult& f = *used[t];
       const Mesh& surface = f.surface ? *f.surface : f.mesh;
-      pull_joints_inside(rig.frames[t].global, f.joints, surface);
+      pull_joints_inside(rig.frames[t].global, f.joints, surface, parents);
     });
   }
   return rig;

@@ -1,5 +1,7 @@
 #include "joints_inside.h"
 
+#include <Eigen/Geometry>
+
 #include "winding_number.h"
 
 namespace bsc {
@@ -9,29 +11,72 @@ constexpr double kMargin = 0.03;  // past the crossing, as a share of the way to
 }  // namespace
 
 int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred,
-                       const Mesh& surface) {
+                       const Mesh& surface, const std::vector<int>& parents) {
   const int J = static_cast<int>(global.size());
   if (surface.num_faces() == 0 || transferred.rows() != J) return 0;
-  Vertices joints(J, 3);
-  for (int j = 0; j < J; ++j) joints.row(j) = global[j].translation.transpose();
-  const Eigen::VectorXd at_joint = winding_numbers(surface.V, surface.F, joints, 1);
-  const Eigen::VectorXd at_transfer = winding_numbers(surface.V, surface.F, transferred, 1);
-  int moved = 0;
-  for (int j = 0; j < J; ++j) {
-    if (is_inside(at_joint[j]) || !is_inside(at_transfer[j])) continue;
-    const Eigen::RowVector3d from = joints.row(j), to = transferred.row(j);
-    // Bisection on the way from the joint (outside) to the transfer (inside); the joint
-    // stops a little past the crossing so that it is inside, not on the surface.
+  const bool hierarchy = static_cast<int>(parents.size()) == J;
+  Vertices probe(1, 3);
+  auto inside_at = [&](const Eigen::Vector3d& x) {
+    probe.row(0) = x.transpose();
+    return is_inside(winding_numbers(surface.V, surface.F, probe, 1)[0]);
+  };
+  // Bisection for the first inside point of path(s), s in [0, 1], path(1) inside; then a
+  // little past the crossing so that the joint is inside, not on the surface.
+  auto crossing = [&](const auto& path) {
     double outside = 0.0, inside = 1.0;
-    Vertices probe(1, 3);
     for (int it = 0; it < 12; ++it) {
       const double mid = 0.5 * (outside + inside);
-      probe.row(0) = from + (to - from) * mid;
-      (is_inside(winding_numbers(surface.V, surface.F, probe, 1)[0]) ? inside : outside) = mid;
+      (inside_at(path(mid)) ? inside : outside) = mid;
     }
-    const double step = std::min(1.0, inside + kMargin);
-    global[j].translation = (from + (to - from) * step).transpose();
+    return std::min(1.0, inside + kMargin);
+  };
+  std::vector<std::vector<int>> children(J);
+  if (hierarchy)
+    for (int j = 0; j < J; ++j)
+      if (parents[j] >= 0 && parents[j] < J) children[parents[j]].push_back(j);
+  const Eigen::VectorXd at_transfer = winding_numbers(surface.V, surface.F, transferred, 1);
+  int moved = 0;
+  // Parents before children, so that a turned subtree is checked again below.
+  std::vector<int> order;
+  if (hierarchy) {
+    for (int j = 0; j < J; ++j)
+      if (parents[j] < 0) order.push_back(j);
+    for (size_t k = 0; k < order.size(); ++k)
+      for (int c : children[order[k]]) order.push_back(c);
+  }
+  if (static_cast<int>(order.size()) != J) {
+    order.resize(J);
+    for (int j = 0; j < J; ++j) order[j] = j;
+  }
+  for (int j : order) {
+    const Eigen::Vector3d from = global[j].translation, to = transferred.row(j).transpose();
+    if (!is_inside(at_transfer[j]) || inside_at(from)) continue;
     ++moved;
+    const int p = hierarchy ? parents[j] : -1;
+    if (p >= 0) {
+      const Eigen::Vector3d pivot = global[p].translation;
+      const double length = (from - pivot).norm();
+      auto turned = [&](double s) {
+        const Eigen::Vector3d d = from + (to - from) * s - pivot;
+        return Eigen::Vector3d(d.norm() > 0 ? pivot + length * d.normalized() : from);
+      };
+      if (length > 0 && inside_at(turned(1.0))) {
+        const Eigen::Vector3d target = turned(crossing(turned));
+        const Eigen::Quaterniond turn =
+            Eigen::Quaterniond::FromTwoVectors(from - pivot, target - pivot);
+        std::vector<int> subtree = {j};
+        for (size_t k = 0; k < subtree.size(); ++k)
+          for (int c : children[subtree[k]]) subtree.push_back(c);
+        for (int d : subtree) {
+          global[d].translation = pivot + turn * (global[d].translation - pivot);
+          global[d].rotation = (turn * global[d].rotation).normalized();
+        }
+        continue;
+      }
+    }
+    global[j].translation = from + (to - from) * crossing([&](double s) {
+                                     return Eigen::Vector3d(from + (to - from) * s);
+                                   });
   }
   return moved;
 }

@@ -13,8 +13,11 @@ namespace bsc {
 
 // For every joint outside `surface` whose transferred position is inside: moved towards
 // it to where the segment enters the surface, plus 3 % of the way as a margin.
-// Returns how many joints were moved.
+// With `parents` (one per joint, -1 at the root), a joint with a parent first turns
+// about its parent, with everything below it, towards its transferred position: bone
+// lengths stay as the rig has them; only when no turn brings it inside does it move
+// along the straight way. Returns how many joints were moved.
 int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred,
-                       const Mesh& surface);
+                       const Mesh& surface, const std::vector<int>& parents = {});
 
 }  // namespace bsc

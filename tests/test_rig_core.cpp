@@ -257,5 +257,31 @@ TEST(JointsInside, OutsideJointsMoveInAlongTheWayToTheirTransfer) {
   EXPECT_GT(p.x(), 0.2);   // but only just: it moved no further than needed
 }
 
+// With the hierarchy, a joint outside turns about its parent (with its child) until it is
+// inside: bone lengths stay as the rig has them.
+TEST(JointsInside, WithParentsAJointTurnsAboutItsParentKeepingBoneLengths) {
+  const Mesh capsule = test::capsule(2.0, 0.3, 8, 24);  // axis along y, radius 0.3
+  std::vector<RigidTransform> global(3);
+  global[0].translation = Eigen::Vector3d(0.0, 0.5, 0.0);  // inside
+  global[1].translation = Eigen::Vector3d(0.6, 1.0, 0.0);  // outside, transfer inside
+  global[2].translation = Eigen::Vector3d(0.8, 1.2, 0.0);  // its child, outside too
+  Vertices transferred(3, 3);
+  transferred << 0.0, 0.5, 0.0, 0.0, 1.2, 0.0, 0.0, 1.5, 0.0;
+  const std::vector<int> parents = {-1, 0, 1};
+  const double bone1 = (global[1].translation - global[0].translation).norm();
+  const double bone2 = (global[2].translation - global[1].translation).norm();
+  // Joint 1 turns (carrying joint 2), then joint 2, still outside, turns about joint 1.
+  EXPECT_EQ(pull_joints_inside(global, transferred, capsule, parents), 2);
+  EXPECT_EQ(global[0].translation, Eigen::Vector3d(0.0, 0.5, 0.0));
+  EXPECT_NEAR((global[1].translation - global[0].translation).norm(), bone1, 1e-9);
+  EXPECT_NEAR((global[2].translation - global[1].translation).norm(), bone2, 1e-9);
+  const Eigen::Vector3d p = global[1].translation;
+  EXPECT_LT(std::hypot(p.x(), p.z()), 0.3);  // inside the radius
+  EXPECT_GT(std::hypot(p.x(), p.z()), 0.2);  // turned no further than needed
+  EXPECT_LT(std::hypot(global[2].translation.x(), global[2].translation.z()), 0.3)
+      << "the child is inside too";
+  EXPECT_NEAR(global[1].rotation.norm(), 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace bsc
