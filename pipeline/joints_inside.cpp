@@ -60,15 +60,27 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
         const Eigen::Vector3d d = from + (to - from) * s - pivot;
         return Eigen::Vector3d(d.norm() > 0 ? pivot + length * d.normalized() : from);
       };
-      if (length > 0 && inside_at(turned(1.0))) {
-        const Eigen::Vector3d target = turned(crossing(turned));
+      if (length > 0 && (to - pivot).norm() > 0) {
+        // Turned as far as needed; when even the full turn leaves it outside (the rig's
+        // bone is longer than this frame's), the bone also shortens along its new
+        // direction, just enough: the subtree moves rigidly with the joint either way.
+        Eigen::Vector3d target, shift = Eigen::Vector3d::Zero();
+        if (inside_at(turned(1.0))) {
+          target = turned(crossing(turned));
+        } else {
+          target = turned(1.0);
+          const auto shortened = [&](double s) {
+            return Eigen::Vector3d(target + (to - target) * s);
+          };
+          shift = shortened(crossing(shortened)) - target;
+        }
         const Eigen::Quaterniond turn =
             Eigen::Quaterniond::FromTwoVectors(from - pivot, target - pivot);
         std::vector<int> subtree = {j};
         for (size_t k = 0; k < subtree.size(); ++k)
           for (int c : children[subtree[k]]) subtree.push_back(c);
         for (int d : subtree) {
-          global[d].translation = pivot + turn * (global[d].translation - pivot);
+          global[d].translation = pivot + turn * (global[d].translation - pivot) + shift;
           global[d].rotation = (turn * global[d].rotation).normalized();
         }
         continue;

@@ -15,8 +15,9 @@ namespace bsc {
 // it to where the segment enters the surface, plus 3 % of the way as a margin.
 // With `parents` (one per joint, -1 at the root), a joint with a parent first turns
 // about its parent, with everything below it, towards its transferred position: bone
-// lengths stay as the rig has them; only when no turn brings it inside does it move
-// along the straight way. Returns how many joints were moved.
+// lengths stay as the rig has them; when no turn brings it inside, its bone also
+// shortens along the turned direction, just enough (the bones below keep their lengths).
+// A root joint moves along the straight way. Returns how many joints were moved.
 int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred,
                        const Mesh& surface, const std::vector<int>& parents = {});
 

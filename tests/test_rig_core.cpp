@@ -283,5 +283,27 @@ TEST(JointsInside, WithParentsAJointTurnsAboutItsParentKeepingBoneLengths) {
   EXPECT_NEAR(global[1].rotation.norm(), 1.0, 1e-12);
 }
 
+// A bone too long for the frame: no turn gets its joint inside, so the joint turns
+// towards its transfer and the bone shortens just enough; the bone below keeps its length.
+TEST(JointsInside, ABoneTooLongForTheFrameShortensJustEnough) {
+  const Mesh capsule = test::capsule(2.0, 0.3, 8, 24);  // axis along y, radius 0.3
+  std::vector<RigidTransform> global(3);
+  global[0].translation = Eigen::Vector3d(0.0, 0.5, 0.0);
+  global[1].translation = Eigen::Vector3d(0.6, 0.5, 0.0);  // 0.6 from its parent, sideways
+  global[2].translation = Eigen::Vector3d(0.6, 0.7, 0.0);
+  Vertices transferred(3, 3);
+  transferred << 0.0, 0.5, 0.0, 0.1, 0.6, 0.0, 0.1, 0.8, 0.0;
+  const std::vector<int> parents = {-1, 0, 1};
+  const double bone2 = (global[2].translation - global[1].translation).norm();
+  EXPECT_GE(pull_joints_inside(global, transferred, capsule, parents), 1);
+  const Eigen::Vector3d p = global[1].translation;
+  EXPECT_LT(std::hypot(p.x(), p.z()), 0.3);
+  EXPECT_GT(std::hypot(p.x(), p.z()), 0.2);
+  const double bone1 = (p - global[0].translation).norm();
+  EXPECT_LT(bone1, 0.6);
+  EXPECT_GT(bone1, 0.3) << "shortened no more than needed";
+  EXPECT_NEAR((global[2].translation - p).norm(), bone2, 1e-9);
+}
+
 }  // namespace
 }  // namespace bsc
