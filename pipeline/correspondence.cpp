@@ -314,7 +314,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     std::vector<double> cost(shortlist.size());
     std::vector<RegistrationResult> trials(shortlist.size());
     RegistrationOptions quick = options.registration;
-    quick.iterations = options.hypothesis_iterations;
+    quick.iterations =
+        target.point_set ? options.point_set_hypothesis_iterations : options.hypothesis_iterations;
     quick.stride =
         std::max(1, source.mesh.num_vertices() / std::max(1, options.hypothesis_vertices));
     // A trial fits only every stride-th vertex: only those need the quick map (a nearest

@@ -39,6 +39,9 @@ struct CorrespondenceOptions {
   double shortlist_residual_ratio = 3.0;
   int shortlist = 4;
   int hypothesis_iterations = 15;
+  // The same against a point-set target, whose registration converges more slowly: on half
+  // the crane's points, 15-20 steps chose the mirror in a near tie that 25-30 resolve.
+  int point_set_hypothesis_iterations = 30;
   // Start the registration from a min-cost-flow map of the embedding instead of the
   // chosen hypothesis's nearest map (measured on 11 crane frames: mean error 0.0183 vs
   // 0.0185 without it, for 0.2 s more per frame).
@@ -83,6 +86,7 @@ struct ShapeFeatures {
   std::shared_ptr<const Spectrum> spectrum;
   std::vector<int> samples;            // spread vertex samples (ZoomOut works on them)
   std::map<std::string, double> timings_ms;
+  bool point_set = false;  // built from points alone (point_set_features.h)
 };
 
 // Base points of a shape whose SIHKS, summary, geodesics and sqrt_area are set: the

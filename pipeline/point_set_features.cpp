@@ -29,6 +29,7 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
                                     const CancelToken* cancel) {
   PointSetFeatures out;
   ShapeFeatures& f = out.shape;
+  f.point_set = true;
   auto t = Clock::now();
   auto cloud = std::make_shared<PointCloud>(point_cloud(P, cloud_options));
   auto rings = std::make_shared<OneRings>(one_rings(*cloud));

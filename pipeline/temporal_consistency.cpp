@@ -107,7 +107,9 @@ std::vector<int> repair_temporal_consistency(const SourceResult& source,
     cancel.throw_if_cancelled();
     const int f = usable[k], g = usable[neighbour_k];
     const double jump = jump_between(f, g);
-    if (jump <= temporal.jump && !poor[k]) return;
+    const bool unsure = frames[f]->mesh.is_point_set() &&
+                        frames[f]->symmetry_confidence < temporal.recheck_below_confidence;
+    if (jump <= temporal.jump && !poor[k] && !unsure) return;
     auto tracked = track_frame(source, *frames[g], *frames[f], options, cancel);
     if (!tracked->ok()) return;
     const double tracked_jump = placement_jump(*tracked, *frames[g]);

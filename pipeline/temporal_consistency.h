@@ -25,6 +25,13 @@ struct TemporalOptions {
   // A failed frame found by tracking is kept when it aligns within this ratio of the
   // sequence's median alignment cost (+ cost_margin).
   double recovery_cost_ratio = 2.0;
+  // A point-set frame whose left/right trial was a near tie (confidence below this) is
+  // also tried from its settled neighbour: a consistently wrong placement (a run of such
+  // frames) neither jumps nor aligns clearly worse than its neighbours. Measured on the
+  // crane's 175 frames as half their points: joints 1.9 -> 1.5 % of the height from the
+  // mesh run's; on the meshes themselves a tracked frame is less exact than one found on
+  // its own (CV max 4.8 -> 6.5 %), so mesh frames are not rechecked.
+  double recheck_below_confidence = 0.15;
 };
 
 // Upper-quartile displacement of the source's placement between two frames, / sqrt(area of b).
