@@ -235,7 +235,10 @@ Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<c
     parallel_for(static_cast<int>(used.size()), options.threads, [&](int t) {
       const FrameResult& f = *used[t];
       const Mesh& surface = f.surface ? *f.surface : f.mesh;
-      pull_joints_inside(rig.frames[t].global, f.joints, surface, parents);
+      // A point set's surface is an estimate from its rings: thin parts (a hand, a foot
+      // of half the points) test "outside" more often than they are, and shortening bones
+      // to them made the written bone lengths vary (crane as half its points: CV 3.1 %).
+      pull_joints_inside(rig.frames[t].global, f.joints, surface, parents, f.mesh.is_point_set());
     });
   }
   return rig;

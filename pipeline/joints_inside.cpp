@@ -11,7 +11,7 @@ constexpr double kMargin = 0.03;  // past the crossing, as a share of the way to
 }  // namespace
 
 int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred,
-                       const Mesh& surface, const std::vector<int>& parents) {
+                       const Mesh& surface, const std::vector<int>& parents, bool keep_lengths) {
   const int J = static_cast<int>(global.size());
   if (surface.num_faces() == 0 || transferred.rows() != J) return 0;
   const bool hierarchy = static_cast<int>(parents.size()) == J;
@@ -67,6 +67,9 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
         Eigen::Vector3d target, shift = Eigen::Vector3d::Zero();
         if (inside_at(turned(1.0))) {
           target = turned(crossing(turned));
+        } else if (keep_lengths) {
+          --moved;
+          continue;
         } else {
           target = turned(1.0);
           const auto shortened = [&](double s) {
@@ -85,6 +88,10 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
         }
         continue;
       }
+    }
+    if (keep_lengths && hierarchy) {
+      --moved;
+      continue;
     }
     global[j].translation = from + (to - from) * crossing([&](double s) {
                                      return Eigen::Vector3d(from + (to - from) * s);

@@ -17,8 +17,10 @@ namespace bsc {
 // about its parent, with everything below it, towards its transferred position: bone
 // lengths stay as the rig has them; when no turn brings it inside, its bone also
 // shortens along the turned direction, just enough (the bones below keep their lengths).
-// A root joint moves along the straight way. Returns how many joints were moved.
+// A root joint moves along the straight way. With keep_lengths (and parents), only turns
+// are made: a joint no turn gets inside stays. Returns how many joints were moved.
 int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& transferred,
-                       const Mesh& surface, const std::vector<int>& parents = {});
+                       const Mesh& surface, const std::vector<int>& parents = {},
+                       bool keep_lengths = false);
 
 }  // namespace bsc

@@ -303,6 +303,14 @@ TEST(JointsInside, ABoneTooLongForTheFrameShortensJustEnough) {
   EXPECT_LT(bone1, 0.6);
   EXPECT_GT(bone1, 0.3) << "shortened no more than needed";
   EXPECT_NEAR((global[2].translation - p).norm(), bone2, 1e-9);
+
+  // keep_lengths: only turns; no turn gets this joint inside, so nothing moves.
+  std::vector<RigidTransform> kept(3);
+  kept[0].translation = Eigen::Vector3d(0.0, 0.5, 0.0);
+  kept[1].translation = Eigen::Vector3d(0.6, 0.5, 0.0);
+  kept[2].translation = Eigen::Vector3d(0.6, 0.7, 0.0);
+  EXPECT_EQ(pull_joints_inside(kept, transferred, capsule, parents, true), 0);
+  EXPECT_EQ(kept[1].translation, Eigen::Vector3d(0.6, 0.5, 0.0));
 }
 
 }  // namespace
