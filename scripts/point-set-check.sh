@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Point-set targets on the crane (issue 10; not part of CI): every STEP-th frame as points
+# Point-set targets on the crane (issue 10; not part of CI): every STEP-th frame (default: all) as points
 # (faces dropped, order shuffled, half the points removed), `bsc rig` on them and on the
 # same full meshes (source frame 0), then both rigs compared (joints, bone-length CV,
 # skinning RMSE on the full meshes). Needs a release build.
 #   scripts/point-set-check.sh [STEP] [WORKDIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-step="${1:-10}"
+step="${1:-1}"
 work="${2:-$(mktemp -d)}"
 data=../shared/data/vlasic-crane
 bsc=build/release/pipeline/cli/bsc
