@@ -17,4 +17,10 @@ if(BSC_PRECOMPILE_HEADERS)
     <Eigen/Core> <Eigen/Geometry> <Eigen/Sparse>)
 endif()
 
+# GCC 12 at -O1 (the sanitizer build) reports OpenMesh's property arrays (default-constructed
+# vectors, in OpenMesh's headers) as maybe used uninitialised once inlined here.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(remesh.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+endif()
+
 add_subdirectory(cli)
