@@ -320,7 +320,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
         std::max(1, source.mesh.num_vertices() / std::max(1, options.hypothesis_vertices));
     // A trial fits only every stride-th vertex: only those need the quick map (a nearest
     // neighbour in the embedding, the costliest step of a trial).
-    const int n = source.mesh.num_vertices(), stride = std::max(1, quick.stride);
+    const int n = source.mesh.num_vertices(), stride = quick.stride;
     std::vector<int> active;
     for (int i = 0; i < n; i += stride) active.push_back(i);
     Eigen::VectorXd trust = Eigen::VectorXd::Zero(n);

@@ -51,7 +51,6 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
   for (int j : order) {
     const Eigen::Vector3d from = global[j].translation, to = transferred.row(j).transpose();
     if (!is_inside(at_transfer[j]) || inside_at(from)) continue;
-    ++moved;
     const int p = hierarchy ? parents[j] : -1;
     if (p >= 0) {
       const Eigen::Vector3d pivot = global[p].translation;
@@ -68,7 +67,6 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
         if (inside_at(turned(1.0))) {
           target = turned(crossing(turned));
         } else if (keep_lengths) {
-          --moved;
           continue;
         } else {
           target = turned(1.0);
@@ -86,16 +84,15 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
           global[d].translation = pivot + turn * (global[d].translation - pivot) + shift;
           global[d].rotation = (turn * global[d].rotation).normalized();
         }
+        ++moved;
         continue;
       }
     }
-    if (keep_lengths && hierarchy) {
-      --moved;
-      continue;
-    }
+    if (keep_lengths && hierarchy) continue;
     global[j].translation = from + (to - from) * crossing([&](double s) {
                                      return Eigen::Vector3d(from + (to - from) * s);
                                    });
+    ++moved;
   }
   return moved;
 }

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 namespace bsc {
 
@@ -20,23 +20,31 @@ double placement_jump(const FrameResult& a, const FrameResult& b) {
   return d[q] / std::sqrt(surface_area(surface.V, surface.F));
 }
 
+namespace {
+
+// A frame with a placement of the source (a map and its aligned positions).
+bool finished(const std::shared_ptr<const FrameResult>& f) {
+  return f && f->ok() && f->aligned.rows() > 0;
+}
+
+double alignment_cost(const FrameResult& r) {
+  auto it = r.quality.find("alignment_cost");
+  return it == r.quality.end() ? 0.0 : it->second;
+}
+
+}  // namespace
+
 std::vector<int> recover_failed_frames(const SourceResult& source,
                                        std::vector<std::shared_ptr<const FrameResult>>& frames,
                                        const JobOptions& options, const CancelToken& cancel,
                                        const TemporalOptions& temporal) {
   const int n = static_cast<int>(frames.size());
-  auto finished = [&](int k) {
-    return frames[k] && frames[k]->ok() && frames[k]->aligned.rows() > 0;
-  };
-  auto cost = [](const FrameResult& r) {
-    auto it = r.quality.find("alignment_cost");
-    return it == r.quality.end() ? 0.0 : it->second;
-  };
+  const auto cost = alignment_cost;
   std::vector<char> failed(n, 0);
   std::vector<double> costs;
   for (int k = 0; k < n; ++k) {
     failed[k] = frames[k] && !frames[k]->ok() && frames[k]->mesh.num_vertices() > 0;
-    if (finished(k)) costs.push_back(cost(*frames[k]));
+    if (finished(frames[k])) costs.push_back(cost(*frames[k]));
   }
   if (costs.empty()) return {};
   // The sequence's typical alignment: a frame's own neighbour may align unusually well.
@@ -56,41 +64,39 @@ std::vector<int> recover_failed_frames(const SourceResult& source,
   // start, or a better start than the previous frame gave); a recovered frame serves the
   // next one.
   for (int k = 1; k < n; ++k)
-    if (failed[k] && finished(k - 1)) try_from(k, k - 1);
+    if (failed[k] && finished(frames[k - 1])) try_from(k, k - 1);
   for (int k = n - 2; k >= 0; --k)
-    if (failed[k] && finished(k + 1)) try_from(k, k + 1);
+    if (failed[k] && finished(frames[k + 1])) try_from(k, k + 1);
   std::vector<int> recovered;
   for (int k = 0; k < n; ++k)
     if (failed[k] && frames[k]->ok()) recovered.push_back(k);
   return recovered;
 }
 
-std::vector<int> repair_temporal_consistency(const SourceResult& source,
-                                             std::vector<std::shared_ptr<const FrameResult>>& frames,
-                                             const JobOptions& options, const CancelToken& cancel,
-                                             const TemporalOptions& temporal) {
+std::vector<int> repair_temporal_consistency(
+    const SourceResult& source, std::vector<std::shared_ptr<const FrameResult>>& frames,
+    const JobOptions& options, const CancelToken& cancel, const TemporalOptions& temporal) {
   std::vector<int> redone;
   // The usable frames, in sequence order, and the jumps between consecutive ones.
   std::vector<int> usable;
   for (size_t k = 0; k < frames.size(); ++k)
-    if (frames[k] && frames[k]->ok() && frames[k]->aligned.rows() > 0) usable.push_back(static_cast<int>(k));
+    if (finished(frames[k])) usable.push_back(static_cast<int>(k));
   if (static_cast<int>(usable.size()) < temporal.min_reference_run) return redone;
   auto jump_between = [&](int a, int b) { return placement_jump(*frames[a], *frames[b]); };
 
   // The longest run without jumps is the reference.
   int best_begin = 0, best_length = 1, begin = 0;
   for (size_t k = 1; k <= usable.size(); ++k) {
-    const bool breaks = k == usable.size() || jump_between(usable[k - 1], usable[k]) > temporal.jump;
+    const bool breaks =
+        k == usable.size() || jump_between(usable[k - 1], usable[k]) > temporal.jump;
     if (!breaks) continue;
-    if (static_cast<int>(k) - begin > best_length) best_length = static_cast<int>(k) - begin, best_begin = begin;
+    if (static_cast<int>(k) - begin > best_length)
+      best_length = static_cast<int>(k) - begin, best_begin = begin;
     begin = static_cast<int>(k);
   }
   if (best_length < temporal.min_reference_run) return redone;  // no temporal coherence to lean on
 
-  auto cost = [](const FrameResult& r) {
-    auto it = r.quality.find("alignment_cost");
-    return it == r.quality.end() ? 0.0 : it->second;
-  };
+  const auto cost = alignment_cost;
   // Frames that align clearly worse than the better of their two neighbours (a partly
   // wrong map: one limb swapped jumps less but aligns worse).
   std::vector<char> poor(usable.size(), 0);
@@ -114,8 +120,10 @@ std::vector<int> repair_temporal_consistency(const SourceResult& source,
     if (!tracked->ok()) return;
     const double tracked_jump = placement_jump(*tracked, *frames[g]);
     if (std::getenv("BSC_DEBUG_TEMPORAL"))
-      std::fprintf(stderr, "frame %d vs %d: jump %.4f cost %.5f (neighbour %.5f) -> tracked jump %.4f cost %.5f\n", f, g,
-                   jump, cost(*frames[f]), cost(*frames[g]), tracked_jump, cost(*tracked));
+      std::fprintf(
+          stderr,
+          "frame %d vs %d: jump %.4f cost %.5f (neighbour %.5f) -> tracked jump %.4f cost %.5f\n",
+          f, g, jump, cost(*frames[f]), cost(*frames[g]), tracked_jump, cost(*tracked));
     // Kept when it aligns better, or about as well while staying with its neighbour.
     const bool aligns_better = cost(*tracked) < cost(*frames[f]);
     const bool closer = tracked_jump < jump && cost(*tracked) <= 1.25 * cost(*frames[f]) + 1e-4;
