@@ -3,7 +3,8 @@
 # build, and run the whole test suite. CI (.ci/run) calls exactly this. Phases:
 #   1. release build + every test (ctest --preset release)
 #   2. debug-asan build (AddressSanitizer + UndefinedBehaviorSanitizer; the pipeline and its
-#      tests, not the OpenGL viewer) + every test not labelled "slow"
+#      tests, not the OpenGL viewer) + every test not labelled "slow" (nor the three largest
+#      real-data cases: see asan_exclude below)
 #   3. tsan build of the tests labelled "threads" + those tests under ThreadSanitizer
 #   4. the fuzzers, BSC_FUZZ_SECONDS (default 6) each (scripts/fuzz.sh): a bounded run that
 #      keeps CI under 30 minutes; longer runs: scripts/fuzz.sh 600
