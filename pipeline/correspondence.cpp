@@ -95,9 +95,8 @@ struct HypothesisTest {
 // and the correlation of the orientation features through it: positive when the map
 // keeps orientation, negative for a mirror.
 HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd& Dt,
-                               const Eigen::MatrixXd& Os, const Eigen::MatrixXd& Ot,
-                               const std::vector<int>& rows) {
-  const KdTree tree(Dt);
+                               const KdTree& tree, const Eigen::MatrixXd& Os,
+                               const Eigen::MatrixXd& Ot, const std::vector<int>& rows) {
   HypothesisTest t;
   double agree = 0, magnitude = 0, squared = 0;
   Eigen::VectorXd q(Ds.cols());
@@ -162,7 +161,8 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   check(cancel);
 
   t = Clock::now();
-  auto spectrum = std::make_shared<Spectrum>(laplace_spectrum(*ops, options.spectrum_size));
+  auto spectrum =
+      std::make_shared<Spectrum>(laplace_spectrum(*ops, options.spectrum_size, options.spectrum));
   f.spectrum = spectrum;
   f.timings_ms["spectrum"] = ms_since(t);
   check(cancel);
@@ -241,6 +241,13 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       }
     }
   }
+  // Pairs in target order: hypotheses that match the same target base points (a mirror, a
+  // swapped pair of hands) then share the target's side of the embedding (its columns,
+  // orientation features and trees), built once below.
+  for (auto& h : hypotheses)
+    std::sort(h.pairs.begin(), h.pairs.end(), [](const auto& a, const auto& b) {
+      return std::pair{a.second, a.first} < std::pair{b.second, b.first};
+    });
   result.timings_ms["match base points"] = ms_since(t);
 
   // Test each intrinsic hypothesis for orientation through its own quick map.
@@ -248,9 +255,20 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   const auto rows = sample_rows(source.mesh.num_vertices(), 1500);
   const auto source_gradients = distance_gradients(source.mesh, source.base_distances);
   const auto target_gradients = distance_gradients(target.mesh, target.base_distances);
+  // The target's side of a hypothesis's embedding, shared by the hypotheses with the same
+  // target columns.
+  struct TargetSide {
+    std::vector<int> t_cols;
+    Eigen::MatrixXd Dt, Ot;                // distances to the base points, orientation features
+    std::optional<KdTree> distance_tree;   // over Dt (the hypothesis test)
+    std::optional<KdTree> embedding_tree;  // over the full embedding (trial maps), on demand
+  };
+  std::vector<std::shared_ptr<TargetSide>> sides;
   struct Candidate {
     std::vector<int> s_cols, t_cols;
     std::vector<std::pair<int, int>> pairs;
+    Eigen::MatrixXd Os;  // source orientation features (reused by the embedding)
+    std::shared_ptr<TargetSide> side;
     HypothesisTest test;
   };
   std::vector<Candidate> candidates;
@@ -261,13 +279,20 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       c.t_cols.push_back(b);
     }
     c.pairs = feature_pairs(static_cast<int>(c.s_cols.size()), options.orientation_pairs);
+    for (const auto& side : sides)
+      if (side->t_cols == c.t_cols) c.side = side;
+    if (!c.side) {
+      auto side = std::make_shared<TargetSide>();
+      side->t_cols = c.t_cols;
+      side->Dt = columns(target.base_distances, c.t_cols);
+      side->Ot = orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
+      side->distance_tree.emplace(side->Dt);
+      sides.push_back(side);
+      c.side = side;
+    }
     const Eigen::MatrixXd Ds = columns(source.base_distances, c.s_cols);
-    const Eigen::MatrixXd Dt = columns(target.base_distances, c.t_cols);
-    const Eigen::MatrixXd Os =
-        orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
-    const Eigen::MatrixXd Ot =
-        orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
-    c.test = test_hypothesis(Ds, Dt, Os, Ot, rows);
+    c.Os = orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
+    c.test = test_hypothesis(Ds, c.side->Dt, *c.side->distance_tree, c.Os, c.side->Ot, rows);
     if (std::getenv("BSC_DEBUG_HYPOTHESES")) {
       std::fprintf(stderr, "hypothesis:");
       for (size_t k = 0; k < c.s_cols.size(); ++k)
@@ -277,6 +302,17 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
                    c.test.residual);
     }
     candidates.push_back(std::move(c));
+    // Only shortlisted hypotheses need their features again: keep those of the best
+    // `shortlist` so far (the features are n x pairs per shape and hypotheses can be many).
+    std::vector<int> holders;
+    for (size_t k = 0; k < candidates.size(); ++k)
+      if (candidates[k].Os.size() > 0) holders.push_back(static_cast<int>(k));
+    if (static_cast<int>(holders.size()) > std::max(1, options.shortlist)) {
+      const int worst = *std::max_element(holders.begin(), holders.end(), [&](int a, int b) {
+        return candidates[a].test.residual < candidates[b].test.residual;
+      });
+      candidates[worst].Os = Eigen::MatrixXd();
+    }
     check(cancel);
   }
   // The shortlist: hypotheses that fit the distances about as well as the best one. The
@@ -300,16 +336,22 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   double chosen_cost = 0, rival_cost = 0;
   // A hypothesis's embedding of both shapes: distances to its base points plus orientation
   // features.
-  auto embedding = [&](const Candidate& h) {
-    return std::pair{concat(columns(source.base_distances, h.s_cols),
-                            orientation_features(source.mesh, source_gradients, h.s_cols, h.pairs),
-                            options.orientation_weight),
-                     concat(columns(target.base_distances, h.t_cols),
-                            orientation_features(target.mesh, target_gradients, h.t_cols, h.pairs),
-                            options.orientation_weight)};
+  auto source_embedding = [&](const Candidate& h) {
+    return concat(columns(source.base_distances, h.s_cols),
+                  h.Os.size() > 0
+                      ? h.Os
+                      : orientation_features(source.mesh, source_gradients, h.s_cols, h.pairs),
+                  options.orientation_weight);
+  };
+  auto target_embedding = [&](const Candidate& h) {
+    return concat(h.side->Dt, h.side->Ot, options.orientation_weight);
   };
   // The chosen hypothesis's trial registration, which the full registration continues.
   std::optional<RegistrationResult> chosen_trial;
+  // Every registration of this pair (trials and the final one) reads the same target.
+  std::optional<RegistrationTarget> registration_target;
+  if (source.graph && (shortlist.size() > 1 || options.register_surfaces))
+    registration_target.emplace(target.mesh);
   if (source.graph && shortlist.size() > 1) {
     std::vector<double> cost(shortlist.size());
     std::vector<RegistrationResult> trials(shortlist.size());
@@ -326,14 +368,17 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     Eigen::VectorXd trust = Eigen::VectorXd::Zero(n);
     for (int i : active) trust[i] = 1;
     for (size_t k = 0; k < shortlist.size(); ++k) {
-      const auto [Es, Et] = embedding(candidates[shortlist[k]]);
-      Eigen::MatrixXd Es_active(active.size(), Es.cols());
-      for (size_t r = 0; r < active.size(); ++r) Es_active.row(r) = Es.row(active[r]);
-      const auto quick_map = nearest_assignment(Es_active, Et);
+      const Candidate& h = candidates[shortlist[k]];
+      if (!h.side->embedding_tree) h.side->embedding_tree.emplace(target_embedding(h));
+      const Eigen::MatrixXd Es = source_embedding(h);
       Vertices prior = Vertices::Zero(n, 3);
-      for (size_t r = 0; r < active.size(); ++r)
-        prior.row(active[r]) = target.mesh.V.row(quick_map[r]);
-      trials[k] = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust,
+      Eigen::VectorXd query(Es.cols());
+      for (int i : active) {
+        query = Es.row(i).transpose();
+        prior.row(i) = target.mesh.V.row(
+            h.side->embedding_tree->nearest(query.data(), options.trial_map_epsilon));
+      }
+      trials[k] = register_nonrigid(source.mesh, *source.graph, *registration_target, prior, trust,
                                     target.sqrt_area, quick, cancel);
       cost[k] = trials[k].alignment_cost();
       if (std::getenv("BSC_DEBUG_HYPOTHESES"))
@@ -372,7 +417,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       refine && chosen_trial && !options.flow_prior && !options.spectral_refinement;
   AssignmentStats stats;
   if (!continue_trial) {
-    const auto [Es, Et] = embedding(c);
+    const Eigen::MatrixXd Es = source_embedding(c), Et = target_embedding(c);
     if (refine && !options.flow_prior) {
       result.map = nearest_assignment(Es, Et);
     } else {
@@ -420,8 +465,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     // Continuing a trial starts from a placement already on the target: fewer steps.
     RegistrationOptions registration = options.registration;
     if (continue_trial) registration.iterations = options.tracking_iterations;
-    const auto reg = register_nonrigid(source.mesh, *source.graph, target.mesh, prior, trust,
-                                       target.sqrt_area, registration, cancel);
+    const auto reg = register_nonrigid(source.mesh, *source.graph, *registration_target, prior,
+                                       trust, target.sqrt_area, registration, cancel);
     result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
     result.alignment_cost = reg.alignment_cost();
     result.aligned = reg.deformed;

@@ -14,26 +14,33 @@
 #include "base_points.h"
 #include "mesh.h"
 #include "nonrigid_registration.h"
-#include "zoomout.h"
 #include "parallel.h"
+#include "spectrum.h"
+#include "zoomout.h"
 
 namespace bsc {
 
 struct MeshOperators;
-struct Spectrum;
 class FastMarching;
 class HeatGeodesicSolver;
 
 struct CorrespondenceOptions {
-  int spectrum_size = 40;          // eigenpairs for the SIHKS of base points
+  int spectrum_size = 40;  // eigenpairs for the SIHKS of base points
+  // The SIHKS needs the eigenpairs far less exactly than the spectrum's default gives them:
+  // at 1e-6 the crane's SIHKS moves by 5e-10 (relative) and the spectrum takes 20 % less.
+  SpectrumOptions spectrum = [] {
+    SpectrumOptions o;
+    o.tolerance = 1e-6;
+    return o;
+  }();
   BasePointOptions base_points;
   BasePointMatchOptions matching;
   // Weight of the orientation-aware features in the embedding, in units of sqrt(area):
   // they separate front from back of the torso and left from right, which distances to a
   // few extremities cannot.
   double orientation_weight = 0.08;
-  int orientation_pairs = 10;      // base-point pairs whose signed gradient angle is used
-  int hypotheses = 4;              // intrinsic matchings tested for orientation (plus their mirrors)
+  int orientation_pairs = 10;  // base-point pairs whose signed gradient angle is used
+  int hypotheses = 4;          // intrinsic matchings tested for orientation (plus their mirrors)
   // Hypotheses whose distance fit is within this ratio of the best are tried by a short
   // registration (`hypothesis_iterations` steps); at most `shortlist` of them.
   double shortlist_residual_ratio = 3.0;
@@ -50,6 +57,11 @@ struct CorrespondenceOptions {
   // hypothesis registration: fewer make a 2k-vertex body's left/right call unreliable
   // (measured: 390 of 2338 vertices failed it, 585 did not; crane: 1667 of 10k as good as all).
   int hypothesis_vertices = 1600;
+  // A trial's first map is an approximate nearest neighbour in the embedding (within
+  // 1 + epsilon of the nearest distance): the trial only needs a rough start, and exact
+  // queries in ~15 dimensions cost 8 % of a frame. Measured on the crane's 174 pairs:
+  // mean error 0.0175 against 0.0174 exact, the same left/right decisions.
+  double trial_map_epsilon = 1.0;
   // Largest mean geodesic distortion (per sqrt(area)) of a self-matching of the base
   // points still taken as the shape's left/right symmetry.
   double symmetry_max_distortion = 0.05;
@@ -62,10 +74,10 @@ struct CorrespondenceOptions {
   int tracking_iterations = 10;
   // Spectral refinement (ZoomOut) of the BSC map on samples, before the registration.
   bool spectral_refinement = false;  // off: measured not to lower the error after registration
-  int source_samples = 2000;       // farthest-point samples of the source
-  int target_samples = 3000;       // spread samples of the target
+  int source_samples = 2000;         // farthest-point samples of the source
+  int target_samples = 3000;         // spread samples of the target
   ZoomOutOptions zoomout;
-  double normal_weight = 0.05;     // normals' share of the final embedding (x sqrt(area))
+  double normal_weight = 0.05;  // normals' share of the final embedding (x sqrt(area))
   AssignmentOptions assignment;
 };
 
@@ -77,14 +89,15 @@ struct ShapeFeatures {
   std::shared_ptr<const MeshOperators> operators;
   std::shared_ptr<const FastMarching> fast_marching;
   std::shared_ptr<const HeatGeodesicSolver> heat;
-  Eigen::MatrixXd sihks;               // n x d
-  Eigen::VectorXd base_summary;        // the scalar whose maxima are the base points
-  BasePointSet base;                   // candidates, descriptors, pairwise geodesics / sqrt(area)
-  Eigen::MatrixXd base_distances;      // n x m, distance to each base point / sqrt(area)
-  std::vector<int> base_symmetry;      // base point -> its mirror partner (itself on the axis), -1: none
+  Eigen::MatrixXd sihks;           // n x d
+  Eigen::VectorXd base_summary;    // the scalar whose maxima are the base points
+  BasePointSet base;               // candidates, descriptors, pairwise geodesics / sqrt(area)
+  Eigen::MatrixXd base_distances;  // n x m, distance to each base point / sqrt(area)
+  std::vector<int>
+      base_symmetry;  // base point -> its mirror partner (itself on the axis), -1: none
   std::shared_ptr<const DeformationGraph> graph;  // source only: for the registration
   std::shared_ptr<const Spectrum> spectrum;
-  std::vector<int> samples;            // spread vertex samples (ZoomOut works on them)
+  std::vector<int> samples;  // spread vertex samples (ZoomOut works on them)
   std::map<std::string, double> timings_ms;
   bool point_set = false;  // built from points alone (point_set_features.h)
 };
@@ -99,32 +112,35 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
                              const CancelToken* cancel = nullptr);
 
 struct CorrespondenceResult {
-  std::vector<int> map;                    // source vertex -> target vertex
+  std::vector<int> map;  // source vertex -> target vertex
   // Where each source vertex lies on the target: the registered (deformed) source when
   // the refinement ran, else the mapped target vertices. Smoother than the map itself.
   Vertices aligned;
-  std::vector<std::pair<int, int>> base_pairs;  // matched base points as (source vertex, target vertex)
+  std::vector<std::pair<int, int>>
+      base_pairs;  // matched base points as (source vertex, target vertex)
   // Left/right decision: the hypothesis kept, how its orientation score compares with the
   // intrinsically best alternative.
-  bool mirrored_intrinsic_best = false;    // the intrinsically best match was rejected as mirrored
-  double orientation_score = 0;            // in [-1, 1]: +1 orientation kept everywhere
-  double confidence = 0;                   // in [0, 1]: 1 - (chosen alignment cost / best rival's)
+  bool mirrored_intrinsic_best = false;  // the intrinsically best match was rejected as mirrored
+  double orientation_score = 0;          // in [-1, 1]: +1 orientation kept everywhere
+  double confidence = 0;                 // in [0, 1]: 1 - (chosen alignment cost / best rival's)
   int hypotheses_tried = 0;
   double embedding_residual = 0;
-  double registration_residual = 0;        // mean closest-point distance after registration / sqrt(area)
-  double alignment_cost = 0;               // RegistrationResult::alignment_cost of the final registration
+  double registration_residual = 0;  // mean closest-point distance after registration / sqrt(area)
+  double alignment_cost = 0;         // RegistrationResult::alignment_cost of the final registration
   std::map<std::string, double> timings_ms;
 };
 
 CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures& target,
-                                const CorrespondenceOptions& options, const CancelToken* cancel = nullptr);
+                                const CorrespondenceOptions& options,
+                                const CancelToken* cancel = nullptr);
 
 // Correspondence from a known approximate placement of the source on the target (e.g.
 // where the source sat on the previous frame of a sequence): registration from `prior`
 // (one position per source vertex) and the final map, without base points. `target`
 // needs only its mesh and sqrt_area. Requires the source's deformation graph.
 CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Mesh& target_mesh,
-                                           const Vertices& prior, const CorrespondenceOptions& options,
+                                           const Vertices& prior,
+                                           const CorrespondenceOptions& options,
                                            const CancelToken* cancel = nullptr);
 
 }  // namespace bsc

@@ -17,7 +17,8 @@ struct PointSet {
   }
 };
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointSet>, PointSet, -1, int>;
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointSet>,
+                                                 PointSet, -1, int>;
 
 }  // namespace
 
@@ -33,7 +34,8 @@ KdTree::KdTree(const Eigen::MatrixXd& points) : impl_(std::make_unique<Impl>()) 
   p.data.resize(p.count * p.dim);
   for (size_t i = 0; i < p.count; ++i)
     for (size_t d = 0; d < p.dim; ++d) p.data[i * p.dim + d] = points(i, d);
-  impl_->tree = std::make_unique<Tree>(static_cast<int>(p.dim), p, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  impl_->tree = std::make_unique<Tree>(static_cast<int>(p.dim), p,
+                                       nanoflann::KDTreeSingleIndexAdaptorParams(16));
   impl_->tree->buildIndex();
 }
 
@@ -44,7 +46,8 @@ KdTree& KdTree::operator=(KdTree&&) noexcept = default;
 int KdTree::size() const { return static_cast<int>(impl_->points.count); }
 int KdTree::dimension() const { return static_cast<int>(impl_->points.dim); }
 
-void KdTree::nearest(const double* query, int k, std::vector<int>& indices, std::vector<double>& squared) const {
+void KdTree::nearest(const double* query, int k, std::vector<int>& indices,
+                     std::vector<double>& squared) const {
   k = std::min(k, size());
   indices.resize(k);
   squared.resize(k);
@@ -56,14 +59,19 @@ void KdTree::nearest(const double* query, int k, std::vector<int>& indices, std:
   squared.resize(result.size());
 }
 
-int KdTree::nearest(const double* query) const {
-  std::vector<int> i;
-  std::vector<double> d;
-  nearest(query, 1, i, d);
-  return i.empty() ? -1 : i[0];
+int KdTree::nearest(const double* query, double epsilon) const {
+  if (size() == 0) return -1;
+  int index = -1;
+  double squared = 0;
+  nanoflann::KNNResultSet<double, int> result(1);
+  result.init(&index, &squared);
+  impl_->tree->findNeighbors(result, query,
+                             nanoflann::SearchParams(32, static_cast<float>(epsilon)));
+  return index;
 }
 
-void KdTree::within(const double* query, double radius, std::vector<int>& indices, std::vector<double>& squared) const {
+void KdTree::within(const double* query, double radius, std::vector<int>& indices,
+                    std::vector<double>& squared) const {
   std::vector<std::pair<int, double>> found;
   impl_->tree->radiusSearch(query, radius * radius, found, nanoflann::SearchParams(32, 0, true));
   indices.resize(found.size());

@@ -18,10 +18,14 @@ class KdTree {
   int size() const;
   int dimension() const;
   // The k nearest points to `query` (d values): indices and squared distances, nearest first.
-  void nearest(const double* query, int k, std::vector<int>& indices, std::vector<double>& squared_distances) const;
-  int nearest(const double* query) const;
+  void nearest(const double* query, int k, std::vector<int>& indices,
+               std::vector<double>& squared_distances) const;
+  // The nearest point; with epsilon > 0 one within (1 + epsilon) times its distance
+  // (approximate, much faster in many dimensions). -1 for an empty tree.
+  int nearest(const double* query, double epsilon = 0) const;
   // Every point within `radius` of `query`, nearest first.
-  void within(const double* query, double radius, std::vector<int>& indices, std::vector<double>& squared_distances) const;
+  void within(const double* query, double radius, std::vector<int>& indices,
+              std::vector<double>& squared_distances) const;
 
  private:
   struct Impl;

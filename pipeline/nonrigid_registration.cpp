@@ -93,19 +93,45 @@ double RegistrationResult::alignment_cost() const {
   return residual.back() * paired.back() + 0.08 * (1.0 - paired.back());
 }
 
-RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Mesh& target,
-                                     const Vertices& prior, const Eigen::VectorXd& prior_trust, double sqrt_area,
-                                     const RegistrationOptions& options, const CancelToken* cancel) {
-  return register_nonrigid(source, graph, target.V, vertex_normals(target.V, target.F), prior, prior_trust,
-                           sqrt_area, options, cancel);
+RegistrationTarget::RegistrationTarget(const Mesh& mesh)
+    : RegistrationTarget(mesh.V, vertex_normals(mesh.V, mesh.F)) {
+  adjacency = vertex_adjacency(mesh.num_vertices(), mesh.F);
 }
 
-RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Vertices& target_points,
-                                     const Eigen::Matrix<double, Eigen::Dynamic, 3>& target_normals,
-                                     const Vertices& prior, const Eigen::VectorXd& prior_trust, double sqrt_area,
-                                     const RegistrationOptions& options, const CancelToken* cancel) {
-  if (target_normals.rows() != target_points.rows())
+RegistrationTarget::RegistrationTarget(const Vertices& points_,
+                                       const Eigen::Matrix<double, Eigen::Dynamic, 3>& normals_)
+    : points(points_), normals(normals_), tree(points_) {
+  if (normals.rows() != points.rows())
     throw std::invalid_argument("register_nonrigid: one normal per target point");
+}
+
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph,
+                                     const Mesh& target, const Vertices& prior,
+                                     const Eigen::VectorXd& prior_trust, double sqrt_area,
+                                     const RegistrationOptions& options,
+                                     const CancelToken* cancel) {
+  return register_nonrigid(source, graph, RegistrationTarget(target), prior, prior_trust, sqrt_area,
+                           options, cancel);
+}
+
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph,
+                                     const Vertices& target_points,
+                                     const Eigen::Matrix<double, Eigen::Dynamic, 3>& target_normals,
+                                     const Vertices& prior, const Eigen::VectorXd& prior_trust,
+                                     double sqrt_area, const RegistrationOptions& options,
+                                     const CancelToken* cancel) {
+  return register_nonrigid(source, graph, RegistrationTarget(target_points, target_normals), prior,
+                           prior_trust, sqrt_area, options, cancel);
+}
+
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph,
+                                     const RegistrationTarget& target, const Vertices& prior,
+                                     const Eigen::VectorXd& prior_trust, double sqrt_area,
+                                     const RegistrationOptions& options,
+                                     const CancelToken* cancel) {
+  const Vertices& target_points = target.points;
+  const auto& target_normals = target.normals;
+  const KdTree& target_tree = target.tree;
   const int n = source.num_vertices(), N = static_cast<int>(graph.nodes.size());
   const auto source_normals = vertex_normals(source.V, source.F);
   // The nodes move rigidly, so they cannot follow a change of scale: a source of another
@@ -118,7 +144,6 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
     const Eigen::RowVector3d centroid = source.V.colwise().mean();
     V0 = ((source.V.rowwise() - centroid) * (sqrt_area / source_sqrt_area)).rowwise() + centroid;
   }
-  const KdTree target_tree(target_points);
   std::vector<Eigen::Matrix3d> R(N, Eigen::Matrix3d::Identity());
   std::vector<Eigen::Vector3d> t(N, Eigen::Vector3d::Zero());  // node k moves g_k to g_k + t_k
   std::vector<Eigen::Vector3d> g(N);
@@ -171,7 +196,9 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
     std::vector<Eigen::Vector3d> t2 = t;
     for (int k = 0; k < N; ++k) {
       // Each neighbour l predicts where g_l goes under node k's motion: g_l + t_l.
-      const double share = graph.neighbors[k].empty() ? 0.0 : options.smoothness * fits[k].sw / graph.neighbors[k].size();
+      const double share = graph.neighbors[k].empty()
+                               ? 0.0
+                               : options.smoothness * fits[k].sw / graph.neighbors[k].size();
       for (int l : graph.neighbors[k]) fits[k].add(g[l] - g[k], g[l] + t[l] - g[k], share);
       Eigen::Matrix3d Rk;
       Eigen::Vector3d tk;
@@ -184,13 +211,19 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   };
 
   // Start from the initial map's images.
-  for (int pass = 0; pass < 3; ++pass) fit({{&prior, &prior_trust}});  // passes let the neighbour ties settle
+  for (int pass = 0; pass < 3; ++pass)
+    fit({{&prior, &prior_trust}});  // passes let the neighbour ties settle
 
   const double max_d = options.max_pair_distance * sqrt_area;
   Vertices closest(n, 3);
   Eigen::VectorXd closest_weight(n), prior_weight(n);
   std::vector<int> idx;
   std::vector<double> d2;
+  const VertexAdjacency& adjacency = target.adjacency;
+  const bool walk = options.walk_closest_points &&
+                    adjacency.offsets.size() == static_cast<size_t>(target_points.rows()) + 1;
+  // Per vertex: the target vertex it was paired with in the last step (-1: none).
+  std::vector<int> paired_vertex(n, -1);
   for (int it = 0; it < options.iterations; ++it) {
     if (cancel) cancel->throw_if_cancelled();
     deform(false);
@@ -198,12 +231,36 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
     int paired = 0;
     for (int i : active) {
       const Eigen::Vector3d xi = x.row(i).transpose();
-      // The nearest point nearly always has a compatible normal: look further (4 nearest)
-      // only when it does not.
-      target_tree.nearest(xi.data(), 1, idx, d2);
-      if (!idx.empty() && std::sqrt(d2[0]) <= max_d &&
-          target_normals.row(idx[0]).dot(normals.row(i)) < options.min_normal_dot)
-        target_tree.nearest(xi.data(), 4, idx, d2);
+      const int start = walk ? paired_vertex[i] : -1;
+      if (start >= 0 && target_normals.row(start).dot(normals.row(i)) >= options.min_normal_dot) {
+        // The vertex moved a little since the last step: descend from its last target
+        // vertex along the target's edges, through vertices whose normals still agree.
+        int j = start;
+        double best = (target_points.row(j) - xi.transpose()).squaredNorm();
+        for (bool moved = true; moved;) {
+          moved = false;
+          const int from = j;
+          for (int e = adjacency.offsets[from]; e < adjacency.offsets[from + 1]; ++e) {
+            const int k = adjacency.neighbors[e];
+            const double dk = (target_points.row(k) - xi.transpose()).squaredNorm();
+            if (dk < best && target_normals.row(k).dot(normals.row(i)) >= options.min_normal_dot) {
+              best = dk;
+              j = k;
+              moved = true;
+            }
+          }
+        }
+        idx.assign(1, j);
+        d2.assign(1, best);
+      } else {
+        // The nearest point nearly always has a compatible normal: look further (4
+        // nearest) only when it does not.
+        target_tree.nearest(xi.data(), 1, idx, d2);
+        if (!idx.empty() && std::sqrt(d2[0]) <= max_d &&
+            target_normals.row(idx[0]).dot(normals.row(i)) < options.min_normal_dot)
+          target_tree.nearest(xi.data(), 4, idx, d2);
+      }
+      paired_vertex[i] = -1;
       closest_weight[i] = 0;
       for (size_t c = 0; c < idx.size(); ++c) {
         const int j = idx[c];
@@ -216,6 +273,7 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
         if (std::sqrt(d2[c]) > max_d) break;
         closest.row(i) = y.transpose();
         closest_weight[i] = 1.0;
+        paired_vertex[i] = j;
         residual += d;
         ++paired;
         break;
@@ -223,7 +281,8 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
     }
     result.residual.push_back(paired ? residual / paired / sqrt_area : 0.0);
     result.paired.push_back(static_cast<double>(paired) / std::max<size_t>(1, active.size()));
-    const double pw = options.prior_weight * std::pow(0.5, it / std::max(options.prior_half_life, 1e-9));
+    const double pw =
+        options.prior_weight * std::pow(0.5, it / std::max(options.prior_half_life, 1e-9));
     prior_weight = pw * prior_trust;
     fit({{&closest, &closest_weight}, {&prior, &prior_weight}});
   }

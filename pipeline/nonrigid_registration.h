@@ -11,15 +11,17 @@
 // and translation to its vertices' pairs by Procrustes, tied to its neighbours' motion.
 #include <vector>
 
+#include "kdtree.h"
 #include "mesh.h"
 #include "parallel.h"
+#include "topology.h"
 
 namespace bsc {
 
 class FastMarching;
 
 struct RegistrationOptions {
-  int nodes = 160;                 // graph nodes (farthest-point samples of the source)
+  int nodes = 160;  // graph nodes (farthest-point samples of the source)
   int iterations = 20;
   // Closest-point pairs farther apart than this (x sqrt(area)) or with normals less
   // aligned than `min_normal_dot` are ignored.
@@ -35,36 +37,68 @@ struct RegistrationOptions {
   // Only every stride-th vertex takes part in the pairs and fits (all are moved at the
   // end): a coarse, cheap registration for testing hypotheses.
   int stride = 1;
+  // From the second step on, find a vertex's closest compatible target point by walking
+  // the target's edges from the last one instead of querying the tree (targets with
+  // adjacency only). Measured on the crane's 174 pairs: the same mean error, 10 % less
+  // time per frame.
+  bool walk_closest_points = true;
 };
 
 struct DeformationGraph {
-  std::vector<int> nodes;             // source vertices
+  std::vector<int> nodes;                   // source vertices
   std::vector<std::vector<int>> neighbors;  // node adjacency (touching geodesic Voronoi cells)
-  Eigen::Matrix<int, Eigen::Dynamic, 4> vertex_nodes;    // per vertex: up to 4 nodes (-1 unused)
+  Eigen::Matrix<int, Eigen::Dynamic, 4> vertex_nodes;  // per vertex: up to 4 nodes (-1 unused)
   Eigen::Matrix<double, Eigen::Dynamic, 4> vertex_weights;
 };
 
 DeformationGraph deformation_graph(const Mesh& mesh, const FastMarching& geodesics, int nodes);
 
 struct RegistrationResult {
-  Vertices deformed;                  // source vertices moved onto the target
-  std::vector<double> residual;       // mean closest-point distance per iteration (x sqrt(area))
-  std::vector<double> paired;         // fraction of vertices with a compatible closest point, per iteration
+  Vertices deformed;             // source vertices moved onto the target
+  std::vector<double> residual;  // mean closest-point distance per iteration (x sqrt(area))
+  std::vector<double>
+      paired;  // fraction of vertices with a compatible closest point, per iteration
   // How well the surfaces ended up aligned (lower is better): the last residual plus a
   // penalty for vertices left without a compatible target point.
   double alignment_cost() const;
 };
 
+// What the registration reads of a target: points, unit normals and a k-d tree over the
+// points. Built once per target when several registrations run onto it (the hypothesis
+// trials and the final one).
+struct RegistrationTarget {
+  explicit RegistrationTarget(const Mesh& mesh);
+  RegistrationTarget(const Vertices& points,
+                     const Eigen::Matrix<double, Eigen::Dynamic, 3>& normals);
+  Vertices points;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> normals;
+  KdTree tree;
+  // The mesh's vertex adjacency (empty for bare points): once a vertex has a closest
+  // point, the next iteration's is found by walking from it instead of a tree query.
+  VertexAdjacency adjacency;
+};
+
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph,
+                                     const RegistrationTarget& target, const Vertices& prior_points,
+                                     const Eigen::VectorXd& prior_weights, double sqrt_area,
+                                     const RegistrationOptions& options = {},
+                                     const CancelToken* cancel = nullptr);
+
 // prior_points: where each source vertex should go according to an initial map, trusted
 // with prior_weights (0: no prior for that vertex).
-RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Mesh& target,
-                                     const Vertices& prior_points, const Eigen::VectorXd& prior_weights, double sqrt_area,
-                                     const RegistrationOptions& options = {}, const CancelToken* cancel = nullptr);
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph,
+                                     const Mesh& target, const Vertices& prior_points,
+                                     const Eigen::VectorXd& prior_weights, double sqrt_area,
+                                     const RegistrationOptions& options = {},
+                                     const CancelToken* cancel = nullptr);
 // The same onto target points with unit normals (n x 3): all the registration reads of a
 // target, so a point set (point_cloud.h normals) serves as well as a mesh.
-RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph, const Vertices& target_points,
+RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph& graph,
+                                     const Vertices& target_points,
                                      const Eigen::Matrix<double, Eigen::Dynamic, 3>& target_normals,
-                                     const Vertices& prior_points, const Eigen::VectorXd& prior_weights, double sqrt_area,
-                                     const RegistrationOptions& options = {}, const CancelToken* cancel = nullptr);
+                                     const Vertices& prior_points,
+                                     const Eigen::VectorXd& prior_weights, double sqrt_area,
+                                     const RegistrationOptions& options = {},
+                                     const CancelToken* cancel = nullptr);
 
 }  // namespace bsc
