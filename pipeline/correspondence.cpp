@@ -350,8 +350,15 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   std::optional<RegistrationResult> chosen_trial;
   // Every registration of this pair (trials and the final one) reads the same target.
   std::optional<RegistrationTarget> registration_target;
-  if (source.graph && (shortlist.size() > 1 || options.register_surfaces))
-    registration_target.emplace(target.mesh);
+  if (source.graph && (shortlist.size() > 1 || options.register_surfaces)) {
+    // Against a point set (its ring mesh, point_set_features.h) the walk and the
+    // approximate trial maps lose accuracy (crane, half the points: skinning RMSE 1.57x
+    // the mesh run's against 1.48x): there the tree answers every query exactly.
+    if (target.point_set)
+      registration_target.emplace(target.mesh.V, vertex_normals(target.mesh.V, target.mesh.F));
+    else
+      registration_target.emplace(target.mesh);
+  }
   if (source.graph && shortlist.size() > 1) {
     std::vector<double> cost(shortlist.size());
     std::vector<RegistrationResult> trials(shortlist.size());
@@ -367,6 +374,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     for (int i = 0; i < n; i += stride) active.push_back(i);
     Eigen::VectorXd trust = Eigen::VectorXd::Zero(n);
     for (int i : active) trust[i] = 1;
+    const double trial_epsilon = target.point_set ? 0.0 : options.trial_map_epsilon;
     for (size_t k = 0; k < shortlist.size(); ++k) {
       const Candidate& h = candidates[shortlist[k]];
       if (!h.side->embedding_tree) h.side->embedding_tree.emplace(target_embedding(h));
@@ -375,8 +383,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       Eigen::VectorXd query(Es.cols());
       for (int i : active) {
         query = Es.row(i).transpose();
-        prior.row(i) = target.mesh.V.row(
-            h.side->embedding_tree->nearest(query.data(), options.trial_map_epsilon));
+        prior.row(i) =
+            target.mesh.V.row(h.side->embedding_tree->nearest(query.data(), trial_epsilon));
       }
       trials[k] = register_nonrigid(source.mesh, *source.graph, *registration_target, prior, trust,
                                     target.sqrt_area, quick, cancel);
