@@ -164,6 +164,7 @@ TEST(PointCloudCrane, RegistrationOntoPointsWithNormalsMatchesTheMeshOverload) {
   const double sqrt_area = std::sqrt(surface_area(target.V, target.F));
   RegistrationOptions o;
   o.iterations = 3;
+  o.walk_closest_points = false;  // bare points have no edges to walk: compare like with like
   const Eigen::VectorXd trust = Eigen::VectorXd::Ones(source.num_vertices());
   const auto a = register_nonrigid(source, graph, target, target.V, trust, sqrt_area, o);
   const auto b = register_nonrigid(source, graph, target.V, vertex_normals(target.V, target.F),
