@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include "skeleton.h"
 #include "winding_number.h"
 
 namespace bsc {
@@ -30,20 +31,11 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
     }
     return std::min(1.0, inside + kMargin);
   };
-  std::vector<std::vector<int>> children(J);
-  if (hierarchy)
-    for (int j = 0; j < J; ++j)
-      if (parents[j] >= 0 && parents[j] < J) children[parents[j]].push_back(j);
+  const auto children = hierarchy ? children_of(parents) : std::vector<std::vector<int>>(J);
   const Eigen::VectorXd at_transfer = winding_numbers(surface.V, surface.F, transferred, 1);
   int moved = 0;
   // Parents before children, so that a turned subtree is checked again below.
-  std::vector<int> order;
-  if (hierarchy) {
-    for (int j = 0; j < J; ++j)
-      if (parents[j] < 0) order.push_back(j);
-    for (size_t k = 0; k < order.size(); ++k)
-      for (int c : children[order[k]]) order.push_back(c);
-  }
+  std::vector<int> order = hierarchy ? root_first_order(parents) : std::vector<int>();
   if (static_cast<int>(order.size()) != J) {
     order.resize(J);
     for (int j = 0; j < J; ++j) order[j] = j;

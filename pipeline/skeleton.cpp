@@ -27,22 +27,27 @@ void Skeleton::set_positions(const Vertices& P) {
   for (size_t i = 0; i < joints.size(); ++i) joints[i].position = P.row(i).transpose();
 }
 
-std::vector<std::vector<int>> Skeleton::children() const {
-  std::vector<std::vector<int>> c(joints.size());
-  for (size_t i = 0; i < joints.size(); ++i)
-    if (joints[i].parent >= 0) c[joints[i].parent].push_back(static_cast<int>(i));
+std::vector<std::vector<int>> children_of(const std::vector<int>& parents) {
+  const int n = static_cast<int>(parents.size());
+  std::vector<std::vector<int>> c(n);
+  for (int i = 0; i < n; ++i)
+    if (parents[i] >= 0 && parents[i] < n) c[parents[i]].push_back(i);
   return c;
 }
 
-std::vector<int> Skeleton::topological_order() const {
+std::vector<int> root_first_order(const std::vector<int>& parents) {
   std::vector<int> order;
-  const auto c = children();
-  for (size_t i = 0; i < joints.size(); ++i)
-    if (joints[i].parent < 0) order.push_back(static_cast<int>(i));
+  const auto c = children_of(parents);
+  for (size_t i = 0; i < parents.size(); ++i)
+    if (parents[i] < 0) order.push_back(static_cast<int>(i));
   for (size_t k = 0; k < order.size(); ++k)
     for (int child : c[order[k]]) order.push_back(child);
   return order;
 }
+
+std::vector<std::vector<int>> Skeleton::children() const { return children_of(parents()); }
+
+std::vector<int> Skeleton::topological_order() const { return root_first_order(parents()); }
 
 std::string validate_hierarchy(const std::vector<int>& parents) {
   const int n = static_cast<int>(parents.size());
@@ -50,11 +55,13 @@ std::string validate_hierarchy(const std::vector<int>& parents) {
   int roots = 0;
   for (int i = 0; i < n; ++i) {
     if (parents[i] < -1 || parents[i] >= n)
-      return "joint " + std::to_string(i) + " has parent " + std::to_string(parents[i]) + ", out of range";
+      return "joint " + std::to_string(i) + " has parent " + std::to_string(parents[i]) +
+             ", out of range";
     if (parents[i] == i) return "joint " + std::to_string(i) + " is its own parent";
     if (parents[i] == -1) ++roots;
   }
-  if (roots != 1) return "the skeleton needs exactly one root (parent -1), it has " + std::to_string(roots);
+  if (roots != 1)
+    return "the skeleton needs exactly one root (parent -1), it has " + std::to_string(roots);
   // Walk up from every joint; more than n steps means a cycle.
   for (int i = 0; i < n; ++i) {
     int steps = 0;
@@ -68,7 +75,8 @@ std::string validate_hierarchy(const std::vector<int>& parents) {
 Skeleton read_skeleton(const std::filesystem::path& path, std::vector<int>* vertex_joint) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path.string(), "is a directory, not a skeleton file");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path.string(), "is a directory, not a skeleton file");
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "cannot open the file for reading");
   nlohmann::json j;
@@ -89,8 +97,10 @@ Skeleton read_skeleton(const std::filesystem::path& path, std::vector<int>* vert
     Joint joint;
     if (!e.contains("name") || !e["name"].is_string()) fail(where + "needs a string \"name\"");
     joint.name = e["name"].get<std::string>();
-    if (!names.insert(joint.name).second) fail(where + "the name '" + joint.name + "' is used twice");
-    if (!e.contains("parent") || !e["parent"].is_number_integer()) fail(where + "needs an integer \"parent\"");
+    if (!names.insert(joint.name).second)
+      fail(where + "the name '" + joint.name + "' is used twice");
+    if (!e.contains("parent") || !e["parent"].is_number_integer())
+      fail(where + "needs an integer \"parent\"");
     joint.parent = e["parent"].get<int>();
     if (!e.contains("position") || !e["position"].is_array() || e["position"].size() != 3)
       fail(where + "needs a \"position\" of three numbers");

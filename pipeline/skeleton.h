@@ -29,6 +29,11 @@ struct Skeleton {
   std::vector<int> topological_order() const;
 };
 
+// The same for a bare parent array (-1 at a root): children lists (parents out of range
+// ignored) and a root-first order (joints on a cycle are left out of it).
+std::vector<std::vector<int>> children_of(const std::vector<int>& parents);
+std::vector<int> root_first_order(const std::vector<int>& parents);
+
 // Checks the hierarchy: exactly one root, parents in range, no cycle, unique names.
 // Returns an empty string when valid, else the problem.
 std::string validate_hierarchy(const std::vector<int>& parents);
@@ -39,7 +44,8 @@ std::string validate_hierarchy(const std::vector<int>& parents);
 Skeleton read_skeleton(const std::filesystem::path& path, std::vector<int>* vertex_joint = nullptr);
 
 // Serialises a skeleton (and, when given, each vertex's joint) as the file format.
-std::string skeleton_to_json(const Skeleton& skeleton, const std::vector<int>* vertex_joint = nullptr);
+std::string skeleton_to_json(const Skeleton& skeleton,
+                             const std::vector<int>* vertex_joint = nullptr);
 void write_skeleton(const std::filesystem::path& path, const Skeleton& skeleton,
                     const std::vector<int>* vertex_joint = nullptr);
 
