@@ -350,19 +350,17 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   std::optional<RegistrationResult> chosen_trial;
   // Every registration of this pair (trials and the final one) reads the same target.
   std::optional<RegistrationTarget> registration_target;
-  if (source.graph && (shortlist.size() > 1 || options.register_surfaces)) {
-    // Against a point set (its ring mesh, point_set_features.h) the walk and the
-    // approximate trial maps lose accuracy (crane, half the points: skinning RMSE 1.57x
-    // the mesh run's against 1.48x): there the tree answers every query exactly.
-    if (target.point_set)
-      registration_target.emplace(target.mesh.V, vertex_normals(target.mesh.V, target.mesh.F));
-    else
-      registration_target.emplace(target.mesh);
-  }
+  if (source.graph && (shortlist.size() > 1 || options.register_surfaces))
+    registration_target.emplace(target.mesh);
+  // Against a point set (its ring mesh, point_set_features.h) the walk and the approximate
+  // trial maps lose accuracy (crane, half the points: skinning RMSE 1.57x the mesh run's
+  // against 1.48x): there the tree answers every query exactly.
+  RegistrationOptions registration = options.registration;
+  if (target.point_set) registration.walk_closest_points = false;
   if (source.graph && shortlist.size() > 1) {
     std::vector<double> cost(shortlist.size());
     std::vector<RegistrationResult> trials(shortlist.size());
-    RegistrationOptions quick = options.registration;
+    RegistrationOptions quick = registration;
     quick.iterations =
         target.point_set ? options.point_set_hypothesis_iterations : options.hypothesis_iterations;
     quick.stride =
@@ -471,7 +469,6 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       t = Clock::now();
     }
     // Continuing a trial starts from a placement already on the target: fewer steps.
-    RegistrationOptions registration = options.registration;
     if (continue_trial) registration.iterations = options.tracking_iterations;
     const auto reg = register_nonrigid(source.mesh, *source.graph, *registration_target, prior,
                                        trust, target.sqrt_area, registration, cancel);
