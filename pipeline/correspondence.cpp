@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -36,24 +37,43 @@ void check(const CancelToken* cancel) {
 // time scale: at protrusions.
 Eigen::VectorXd base_point_summary(const Eigen::MatrixXd& sihks) { return sihks.col(0); }
 
-// Signed gradient angles of distance-field pairs: the orientation-aware coordinates.
-// `gradients[c]` are the face gradients of distance column c; pairs index columns of `cols`.
-Eigen::MatrixXd orientation_features(
-    const Mesh& mesh, const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& gradients,
-    const std::vector<int>& cols, const std::vector<std::pair<int, int>>& pairs) {
-  Eigen::MatrixXd out(mesh.V.rows(), pairs.size());
-  for (size_t p = 0; p < pairs.size(); ++p)
-    out.col(p) = signed_gradient_angle_of_gradients(mesh.V, mesh.F, gradients[cols[pairs[p].first]],
-                                                    gradients[cols[pairs[p].second]]);
-  return out;
-}
+// The signed gradient angles of a shape's base-point pairs, each computed once: a pair's
+// angle does not depend on the hypothesis, and angle(b, a) = -angle(a, b) exactly.
+class BasePairAngles {
+ public:
+  explicit BasePairAngles(const ShapeFeatures& f)
+      : f_(f), m_(static_cast<int>(f.base_distances.cols())) {}
+  // Vertex values of the angle from base point a's distance gradient to b's.
+  Eigen::VectorXd angle(int a, int b) {
+    if (a > b) return -angle(b, a);
+    const int column = base_pair_column(a, b, m_);
+    if (f_.base_pair_angles.cols() > column) return f_.base_pair_angles.col(column);
+    auto& cached = cache_[column];
+    if (cached.size() == 0)
+      cached = signed_gradient_angle_of_gradients(f_.mesh.V, f_.mesh.F, gradient(a), gradient(b));
+    return cached;
+  }
 
-std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> distance_gradients(
-    const Mesh& mesh, const Eigen::MatrixXd& distances) {
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> g(distances.cols());
-  for (Eigen::Index c = 0; c < distances.cols(); ++c)
-    g[c] = face_gradients(mesh.V, mesh.F, distances.col(c));
-  return g;
+ private:
+  const Eigen::Matrix<double, Eigen::Dynamic, 3>& gradient(int a) {
+    auto& g = gradients_[a];
+    if (g.size() == 0) g = face_gradients(f_.mesh.V, f_.mesh.F, f_.base_distances.col(a));
+    return g;
+  }
+  const ShapeFeatures& f_;
+  int m_;
+  std::map<int, Eigen::Matrix<double, Eigen::Dynamic, 3>> gradients_;
+  std::map<int, Eigen::VectorXd> cache_;
+};
+
+// Signed gradient angles of distance-field pairs: the orientation-aware coordinates.
+// Pairs index base points through `cols`.
+Eigen::MatrixXd orientation_features(BasePairAngles& angles, const std::vector<int>& cols,
+                                     const std::vector<std::pair<int, int>>& pairs, int rows) {
+  Eigen::MatrixXd out(rows, pairs.size());
+  for (size_t p = 0; p < pairs.size(); ++p)
+    out.col(p) = angles.angle(cols[pairs[p].first], cols[pairs[p].second]);
+  return out;
 }
 
 std::vector<std::pair<int, int>> feature_pairs(int k, int max_pairs) {
@@ -132,6 +152,7 @@ std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deform
 
 void find_base_points(ShapeFeatures& f, const CorrespondenceOptions& options) {
   const auto& bp = options.base_points;
+  f.base_pair_angles = Eigen::MatrixXd();  // of the old base points
   f.base.vertices = local_maxima(*f.fast_marching, f.base_summary, bp.radius * f.sqrt_area,
                                  bp.max_points, bp.min_prominence);
   const int m = static_cast<int>(f.base.vertices.size());
@@ -147,6 +168,16 @@ void find_base_points(ShapeFeatures& f, const CorrespondenceOptions& options) {
   // The shape's own left/right symmetry on its base points: the best self-matching other
   // than the identity, accepted when it preserves the geodesics about as well.
   f.base_symmetry = base_point_symmetry(f.base, options.symmetry_max_distortion);
+}
+
+void compute_base_pair_angles(ShapeFeatures& f) {
+  f.base_pair_angles = Eigen::MatrixXd();  // the angles below must not read the old table
+  const int m = static_cast<int>(f.base_distances.cols());
+  BasePairAngles angles(f);
+  Eigen::MatrixXd table(f.mesh.num_vertices(), m * (m - 1) / 2);
+  for (int a = 0; a < m; ++a)
+    for (int b = a + 1; b < m; ++b) table.col(base_pair_column(a, b, m)) = angles.angle(a, b);
+  f.base_pair_angles = std::move(table);
 }
 
 ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool as_source,
@@ -198,6 +229,11 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
       f.samples = std::move(all);
     }
     f.timings_ms["samples"] = ms_since(t);
+  }
+  if (as_source) {
+    t = Clock::now();
+    compute_base_pair_angles(f);
+    f.timings_ms["base pair angles"] = ms_since(t);
   }
   if (as_source && options.register_surfaces) {
     t = Clock::now();
@@ -253,8 +289,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   // Test each intrinsic hypothesis for orientation through its own quick map.
   t = Clock::now();
   const auto rows = sample_rows(source.mesh.num_vertices(), 1500);
-  const auto source_gradients = distance_gradients(source.mesh, source.base_distances);
-  const auto target_gradients = distance_gradients(target.mesh, target.base_distances);
+  BasePairAngles source_angles(source), target_angles(target);
+  const int ns = source.mesh.num_vertices(), nt = target.mesh.num_vertices();
   // The target's side of a hypothesis's embedding, shared by the hypotheses with the same
   // target columns.
   struct TargetSide {
@@ -285,13 +321,13 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       auto side = std::make_shared<TargetSide>();
       side->t_cols = c.t_cols;
       side->Dt = columns(target.base_distances, c.t_cols);
-      side->Ot = orientation_features(target.mesh, target_gradients, c.t_cols, c.pairs);
+      side->Ot = orientation_features(target_angles, c.t_cols, c.pairs, nt);
       side->distance_tree.emplace(side->Dt);
       sides.push_back(side);
       c.side = side;
     }
     const Eigen::MatrixXd Ds = columns(source.base_distances, c.s_cols);
-    c.Os = orientation_features(source.mesh, source_gradients, c.s_cols, c.pairs);
+    c.Os = orientation_features(source_angles, c.s_cols, c.pairs, ns);
     c.test = test_hypothesis(Ds, c.side->Dt, *c.side->distance_tree, c.Os, c.side->Ot, rows);
     if (std::getenv("BSC_DEBUG_HYPOTHESES")) {
       std::fprintf(stderr, "hypothesis:");
@@ -337,11 +373,10 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   // A hypothesis's embedding of both shapes: distances to its base points plus orientation
   // features.
   auto source_embedding = [&](const Candidate& h) {
-    return concat(columns(source.base_distances, h.s_cols),
-                  h.Os.size() > 0
-                      ? h.Os
-                      : orientation_features(source.mesh, source_gradients, h.s_cols, h.pairs),
-                  options.orientation_weight);
+    return concat(
+        columns(source.base_distances, h.s_cols),
+        h.Os.size() > 0 ? h.Os : orientation_features(source_angles, h.s_cols, h.pairs, ns),
+        options.orientation_weight);
   };
   auto target_embedding = [&](const Candidate& h) {
     return concat(h.side->Dt, h.side->Ot, options.orientation_weight);

@@ -95,6 +95,10 @@ struct ShapeFeatures {
   Eigen::MatrixXd base_distances;  // n x m, distance to each base point / sqrt(area)
   std::vector<int>
       base_symmetry;  // base point -> its mirror partner (itself on the axis), -1: none
+  // Signed gradient angle (per vertex) of the distance fields of every base-point pair
+  // a < b, column base_pair_column(a, b, m): the orientation features of any hypothesis are
+  // these columns, so a source (shared by every frame) keeps them. Empty: computed when needed.
+  Eigen::MatrixXd base_pair_angles;
   std::shared_ptr<const DeformationGraph> graph;  // source only: for the registration
   std::shared_ptr<const Spectrum> spectrum;
   std::vector<int> samples;  // spread vertex samples (ZoomOut works on them)
@@ -106,6 +110,12 @@ struct ShapeFeatures {
 // summary's local maxima, their distances, descriptors, pairwise geodesics and the
 // shape's own left/right symmetry on them (mesh and point-set features alike).
 void find_base_points(ShapeFeatures& f, const CorrespondenceOptions& options);
+
+// Column of the base-point pair (a, b), a < b < m, in ShapeFeatures::base_pair_angles.
+inline int base_pair_column(int a, int b, int m) { return a * m - a * (a + 1) / 2 + (b - a - 1); }
+
+// Fills f.base_pair_angles from f.mesh and f.base_distances (again after either changes).
+void compute_base_pair_angles(ShapeFeatures& f);
 
 // as_source: also build what only the source of a correspondence needs (the deformation graph).
 ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& options, bool as_source,

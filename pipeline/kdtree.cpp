@@ -5,75 +5,121 @@
 namespace bsc {
 namespace {
 
-// Row-major copy of the points, the layout nanoflann reads fastest.
+// Row-major copy of the points, the layout nanoflann reads fastest. Dim > 0 fixes the
+// dimension at compile time (nanoflann then unrolls its distance loops); -1: any.
+template <int Dim>
 struct PointSet {
   std::vector<double> data;
   size_t count = 0, dim = 0;
   size_t kdtree_get_point_count() const { return count; }
-  double kdtree_get_pt(size_t i, size_t d) const { return data[i * dim + d]; }
+  double kdtree_get_pt(size_t i, size_t d) const {
+    return data[i * (Dim > 0 ? static_cast<size_t>(Dim) : dim) + d];
+  }
   template <class Box>
   bool kdtree_get_bbox(Box&) const {
     return false;
   }
 };
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointSet>,
-                                                 PointSet, -1, int>;
+template <int Dim>
+using Tree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointSet<Dim>>,
+                                        PointSet<Dim>, Dim, int>;
 
 }  // namespace
 
 struct KdTree::Impl {
-  PointSet points;
-  std::unique_ptr<Tree> tree;
+  virtual ~Impl() = default;
+  size_t count = 0, dim = 0;
+  virtual void knn(const double* query, int k, int* indices, double* squared, size_t* found,
+                   float epsilon) const = 0;
+  virtual void radius(const double* query, double squared_radius,
+                      std::vector<std::pair<int, double>>& found) const = 0;
 };
 
-KdTree::KdTree(const Eigen::MatrixXd& points) : impl_(std::make_unique<Impl>()) {
-  auto& p = impl_->points;
-  p.count = static_cast<size_t>(points.rows());
-  p.dim = static_cast<size_t>(points.cols());
-  p.data.resize(p.count * p.dim);
-  for (size_t i = 0; i < p.count; ++i)
-    for (size_t d = 0; d < p.dim; ++d) p.data[i * p.dim + d] = points(i, d);
-  impl_->tree = std::make_unique<Tree>(static_cast<int>(p.dim), p,
+namespace {
+
+template <int Dim>
+struct TreeImpl final : KdTree::Impl {
+  PointSet<Dim> points;
+  std::unique_ptr<Tree<Dim>> tree;
+  explicit TreeImpl(const Eigen::MatrixXd& P) {
+    count = points.count = static_cast<size_t>(P.rows());
+    dim = points.dim = static_cast<size_t>(P.cols());
+    points.data.resize(count * dim);
+    for (size_t i = 0; i < count; ++i)
+      for (size_t d = 0; d < dim; ++d) points.data[i * dim + d] = P(i, d);
+    tree = std::make_unique<Tree<Dim>>(static_cast<int>(dim), points,
                                        nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  impl_->tree->buildIndex();
+    tree->buildIndex();
+  }
+  void knn(const double* query, int k, int* indices, double* squared, size_t* found,
+           float epsilon) const override {
+    nanoflann::KNNResultSet<double, int> result(k);
+    result.init(indices, squared);
+    tree->findNeighbors(result, query, nanoflann::SearchParams(32, epsilon));
+    *found = result.size();
+  }
+  void radius(const double* query, double squared_radius,
+              std::vector<std::pair<int, double>>& found) const override {
+    tree->radiusSearch(query, squared_radius, found, nanoflann::SearchParams(32, 0, true));
+  }
+};
+
+}  // namespace
+
+// Dimensions known at compile time make nanoflann's distance loops unrolled: positions (3),
+// the final map's positions plus normals (6), and the correspondence's embeddings
+// (distances to k base points, plus up to 10 orientation features: k and k + 10 for
+// k <= 6). Other dimensions take the general tree.
+namespace {
+
+template <int Dim>
+std::unique_ptr<KdTree::Impl> make_tree(const Eigen::MatrixXd& points) {
+  if constexpr (Dim > 16) {
+    return std::make_unique<TreeImpl<-1>>(points);
+  } else {
+    if (points.cols() == Dim) return std::make_unique<TreeImpl<Dim>>(points);
+    return make_tree<Dim + 1>(points);
+  }
 }
+
+}  // namespace
+
+KdTree::KdTree(const Eigen::MatrixXd& points) : impl_(make_tree<1>(points)) {}
 
 KdTree::~KdTree() = default;
 KdTree::KdTree(KdTree&&) noexcept = default;
 KdTree& KdTree::operator=(KdTree&&) noexcept = default;
 
-int KdTree::size() const { return static_cast<int>(impl_->points.count); }
-int KdTree::dimension() const { return static_cast<int>(impl_->points.dim); }
+int KdTree::size() const { return static_cast<int>(impl_->count); }
+int KdTree::dimension() const { return static_cast<int>(impl_->dim); }
 
 void KdTree::nearest(const double* query, int k, std::vector<int>& indices,
                      std::vector<double>& squared) const {
   k = std::min(k, size());
-  indices.resize(k);
-  squared.resize(k);
+  indices.resize(std::max(k, 0));
+  squared.resize(std::max(k, 0));
   if (k <= 0) return;
-  nanoflann::KNNResultSet<double, int> result(k);
-  result.init(indices.data(), squared.data());
-  impl_->tree->findNeighbors(result, query, nanoflann::SearchParams());
-  indices.resize(result.size());
-  squared.resize(result.size());
+  size_t found = 0;
+  impl_->knn(query, k, indices.data(), squared.data(), &found, 0.0f);
+  indices.resize(found);
+  squared.resize(found);
 }
 
 int KdTree::nearest(const double* query, double epsilon) const {
   if (size() == 0) return -1;
   int index = -1;
   double squared = 0;
-  nanoflann::KNNResultSet<double, int> result(1);
-  result.init(&index, &squared);
-  impl_->tree->findNeighbors(result, query,
-                             nanoflann::SearchParams(32, static_cast<float>(epsilon)));
+  size_t found = 0;
+  impl_->knn(query, 1, &index, &squared, &found, static_cast<float>(epsilon));
   return index;
 }
 
 void KdTree::within(const double* query, double radius, std::vector<int>& indices,
                     std::vector<double>& squared) const {
   std::vector<std::pair<int, double>> found;
-  impl_->tree->radiusSearch(query, radius * radius, found, nanoflann::SearchParams(32, 0, true));
+  impl_->radius(query, radius * radius, found);
   indices.resize(found.size());
   squared.resize(found.size());
   for (size_t i = 0; i < found.size(); ++i) {

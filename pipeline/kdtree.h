@@ -27,8 +27,9 @@ class KdTree {
   void within(const double* query, double radius, std::vector<int>& indices,
               std::vector<double>& squared_distances) const;
 
+  struct Impl;  // the nanoflann tree (kdtree.cpp), one per dimension class
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -8,9 +8,48 @@
 
 #include "assignment.h"
 #include "flow/min_cost_flow.h"
+#include "kdtree.h"
 
 namespace bsc {
 namespace {
+
+// The tree has a compile-time-dimension form for small dimensions and a general one:
+// every form must answer like a brute-force search.
+TEST(KdTree, AnswersLikeABruteForceSearchInEveryDimension) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss;
+  for (int dim : {1, 2, 3, 4, 6, 10, 16, 17, 23}) {
+    Eigen::MatrixXd P(600, dim);
+    for (Eigen::Index i = 0; i < P.size(); ++i) P.data()[i] = gauss(rng);
+    const KdTree tree(P);
+    ASSERT_EQ(tree.dimension(), dim);
+    ASSERT_EQ(tree.size(), 600);
+    std::vector<int> idx;
+    std::vector<double> d2;
+    for (int q = 0; q < 30; ++q) {
+      Eigen::VectorXd x(dim);
+      for (int d = 0; d < dim; ++d) x[d] = gauss(rng);
+      std::vector<std::pair<double, int>> all;
+      for (int i = 0; i < 600; ++i) all.emplace_back((P.row(i) - x.transpose()).squaredNorm(), i);
+      std::sort(all.begin(), all.end());
+      tree.nearest(x.data(), 5, idx, d2);
+      ASSERT_EQ(idx.size(), 5u);
+      for (int k = 0; k < 5; ++k) {
+        EXPECT_EQ(idx[k], all[k].second) << "dimension " << dim;
+        EXPECT_NEAR(d2[k], all[k].first, 1e-12);
+      }
+      EXPECT_EQ(tree.nearest(x.data()), all[0].second);
+      // Approximate: within (1 + epsilon) of the nearest distance.
+      const int approx = tree.nearest(x.data(), 1.0);
+      EXPECT_LE(std::sqrt((P.row(approx) - x.transpose()).squaredNorm()),
+                2.0 * std::sqrt(all[0].first) + 1e-12);
+      const double radius = std::sqrt(all[9].first) * (1 + 1e-9);
+      tree.within(x.data(), radius, idx, d2);
+      ASSERT_EQ(idx.size(), 10u) << "dimension " << dim;
+      for (int k = 0; k < 10; ++k) EXPECT_EQ(idx[k], all[k].second);
+    }
+  }
+}
 
 TEST(MinCostFlow, SolvesASmallTransportationProblem) {
   // Two suppliers, two consumers; the cheap crossing arcs win.
@@ -40,7 +79,9 @@ TEST(Assignment, RecoversAPermutationAndIsInjective) {
   std::iota(perm.begin(), perm.end(), 0);
   std::shuffle(perm.begin(), perm.end(), rng);
   Eigen::MatrixXd target(n, 6);
-  for (int i = 0; i < n; ++i) target.row(perm[i]) = source.row(i) + 0.01 * Eigen::RowVectorXd::NullaryExpr(6, [&] { return normal(rng); });
+  for (int i = 0; i < n; ++i)
+    target.row(perm[i]) =
+        source.row(i) + 0.01 * Eigen::RowVectorXd::NullaryExpr(6, [&] { return normal(rng); });
   AssignmentStats stats;
   const auto map = min_cost_assignment(source, target, {}, &stats);
   int correct = 0;

@@ -114,6 +114,23 @@ TEST(Correspondence, AnotherPoseOfTheBundledWalk) {
   EXPECT_GT(e.under_010, 0.9);
 }
 
+// A source's stored base-pair angles (built once for a sequence) are the ones a frame
+// would compute itself: the same map with the table as without it.
+TEST(Correspondence, StoredBasePairAnglesGiveTheSameMap) {
+  const Mesh source = bundled_frame(0), target = bundled_frame(6);
+  const CorrespondenceOptions options;
+  ShapeFeatures s = shape_features(source, options, true);
+  const ShapeFeatures t = shape_features(target, options, false);
+  const int m = static_cast<int>(s.base.vertices.size());
+  ASSERT_GE(m, 2);
+  ASSERT_EQ(s.base_pair_angles.cols(), m * (m - 1) / 2);
+  const auto with_table = correspond(s, t, options);
+  s.base_pair_angles = Eigen::MatrixXd();
+  const auto without = correspond(s, t, options);
+  EXPECT_EQ(with_table.map, without.map);
+  EXPECT_EQ(with_table.base_pairs, without.base_pairs);
+}
+
 // The method must not depend on shared connectivity: a decimated target (another
 // triangulation, another vertex count). Truth: the decimated vertex each original
 // vertex collapsed into. Bounds for one pair: half the failed-frame error, and nine
