@@ -183,13 +183,23 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   auto fit = [&](const std::vector<std::pair<const Vertices*, const Eigen::VectorXd*>>& sets) {
     std::vector<NodeFit> fits(N);
     for (int i : active) {
+      // A vertex's targets enter every node's sums as their weighted mean with their
+      // summed weight (the sums are linear in the target): one pair per node, not one per set.
+      double w = 0;
+      Eigen::Vector3d b = Eigen::Vector3d::Zero();
+      for (const auto& [points, weights] : sets) {
+        const double ws = (*weights)[i];
+        if (!(ws > 0)) continue;
+        w += ws;
+        b += ws * points->row(i).transpose();
+      }
+      if (!(w > 0)) continue;
+      b /= w;
       const Eigen::Vector3d v = V0.row(i).transpose();
       for (int s = 0; s < 4; ++s) {
         const int k = graph.vertex_nodes(i, s);
         if (k < 0) continue;
-        const double wv = graph.vertex_weights(i, s);
-        for (const auto& [points, weights] : sets)
-          fits[k].add(v - g[k], points->row(i).transpose() - g[k], wv * (*weights)[i]);
+        fits[k].add(v - g[k], b - g[k], graph.vertex_weights(i, s) * w);
       }
     }
     std::vector<Eigen::Matrix3d> R2 = R;
