@@ -25,7 +25,16 @@ class FastMarching;
 class HeatGeodesicSolver;
 
 struct CorrespondenceOptions {
-  int spectrum_size = 40;  // eigenpairs for the SIHKS of base points
+  // Eigenpairs for the SIHKS of base points. Base points are the body's extremities, which
+  // the low frequencies carry; more eigenpairs add detail that moves with the pose. Measured
+  // (crane 174 pairs / CesiumMan 23): 40: mean 0.0175 / 0.0154 with 1 failed frame (an arm
+  // mix-up); 30: 0.0177 / 0.0073, 0 failed; 20: 0.0177 / 0.0073. 30 also takes 25 ms less.
+  int spectrum_size = 30;
+  // The same against point-set targets, on both sides (the source's features for point
+  // sets are rebuilt with it): there the point-cloud spectrum is an estimate and 30 pairs
+  // did worse on the crane as half its points (joints 1.69 % of the height from the mesh
+  // run's, skinning RMSE 1.62x the mesh run's, against 1.55 % and 1.49x with 40).
+  int point_set_spectrum_size = 40;
   // The SIHKS needs the eigenpairs far less exactly than the spectrum's default gives them:
   // at 1e-6 the crane's SIHKS moves by 5e-10 (relative) and the spectrum takes 20 % less.
   SpectrumOptions spectrum = [] {

@@ -3,8 +3,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "errors.h"
 #include "bone_transforms.h"
+#include "errors.h"
 #include "joints_inside.h"
 #include "point_set_target.h"
 #include "source_skeleton.h"
@@ -14,13 +14,16 @@ namespace bsc {
 namespace {
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
 }  // namespace
 
-std::shared_ptr<const SourceResult> prepare_source(const std::string& source_file, const JobOptions& options,
-                                                   const CancelToken& cancel, const ProgressCallback& progress) {
+std::shared_ptr<const SourceResult> prepare_source(const std::string& source_file,
+                                                   const JobOptions& options,
+                                                   const CancelToken& cancel,
+                                                   const ProgressCallback& progress) {
   auto source = std::make_shared<SourceResult>();
   source->file = source_file;
   const auto start = std::chrono::steady_clock::now();
@@ -42,7 +45,8 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   if (options.source_skeleton_file.empty()) {
     skeleton = extract_source_skeleton(source->mesh, skeleton_options, &cancel,
                                        [&](const std::string& stage, int done, int total) {
-                                         if (progress) progress({"skeleton: " + stage, done, total});
+                                         if (progress)
+                                           progress({"skeleton: " + stage, done, total});
                                        });
   } else {
     if (progress) progress({"skeleton: vertex groups", 0, 1});
@@ -50,7 +54,8 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
     const Skeleton given = read_skeleton(options.source_skeleton_file, &file_vertex_joint);
     skeleton = fit_given_skeleton(source->mesh, given, skeleton_options, &cancel);
     if (!file_vertex_joint.empty())
-      skeleton.notes.push_back(options.source_skeleton_file + ": its vertex_joint is not used; the vertex groups are computed");
+      skeleton.notes.push_back(options.source_skeleton_file +
+                               ": its vertex_joint is not used; the vertex groups are computed");
     if (progress) progress({"skeleton: vertex groups", 1, 1});
   }
   source->skeleton = std::move(skeleton.skeleton);
@@ -59,7 +64,8 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   for (auto& note : skeleton.notes) source->notes.push_back(std::move(note));
   for (const auto& [stage, ms] : skeleton.timings_ms) source->timings_ms["skeleton: " + stage] = ms;
   Eigen::VectorXf joint_field(source->vertex_joint.size());
-  for (size_t v = 0; v < source->vertex_joint.size(); ++v) joint_field[v] = static_cast<float>(source->vertex_joint[v]);
+  for (size_t v = 0; v < source->vertex_joint.size(); ++v)
+    joint_field[v] = static_cast<float>(source->vertex_joint[v]);
   source->fields["joint"] = std::move(joint_field);
   cancel.throw_if_cancelled();
 
@@ -76,8 +82,10 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   // What correspondence needs of the source, computed once for every frame.
   t = std::chrono::steady_clock::now();
   if (progress) progress({"source features", 0, 1});
-  auto features = std::make_shared<ShapeFeatures>(shape_features(source->mesh, options.correspondence, true, &cancel));
-  for (const auto& [stage, ms] : features->timings_ms) source->timings_ms["features: " + stage] = ms;
+  auto features = std::make_shared<ShapeFeatures>(
+      shape_features(source->mesh, options.correspondence, true, &cancel));
+  for (const auto& [stage, ms] : features->timings_ms)
+    source->timings_ms["features: " + stage] = ms;
   source->base_points = features->base.vertices;
   source->fields["sihks"] = features->base_summary.cast<float>();
   source->features = std::move(features);
@@ -89,7 +97,8 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
 namespace {
 
 // Transfer, bone transforms and quality figures of a frame whose correspondence is known.
-void finish_frame(const SourceResult& source, FrameResult& frame, CorrespondenceResult r, const JobOptions& options) {
+void finish_frame(const SourceResult& source, FrameResult& frame, CorrespondenceResult r,
+                  const JobOptions& options) {
   for (const auto& [stage, ms] : r.timings_ms) frame.timings_ms["correspondence: " + stage] = ms;
   frame.map = std::move(r.map);
   frame.aligned = std::move(r.aligned);
@@ -101,16 +110,18 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   frame.quality["alignment_cost"] = r.alignment_cost;
 
   auto t = std::chrono::steady_clock::now();
-  frame.joints = transfer_joints(source.skeleton, source.mesh.V, source.joint_groups, frame.map, frame.mesh.V,
-                                 options.transfer);
-  frame.global = bone_transforms(source.skeleton, source.mesh.V, frame.aligned, source.bone_region, frame.joints);
+  frame.joints = transfer_joints(source.skeleton, source.mesh.V, source.joint_groups, frame.map,
+                                 frame.mesh.V, options.transfer);
+  frame.global = bone_transforms(source.skeleton, source.mesh.V, frame.aligned, source.bone_region,
+                                 frame.joints);
   frame.timings_ms["transfer"] = elapsed_ms(t);
   const Mesh& surface = frame.surface ? *frame.surface : frame.mesh;
   if (surface.num_faces() > 0) {
     const Eigen::VectorXd winding = winding_numbers(surface.V, surface.F, frame.joints, 1);
     int inside = 0;
     for (Eigen::Index j = 0; j < winding.size(); ++j) inside += is_inside(winding[j]);
-    frame.quality["inside_fraction"] = static_cast<double>(inside) / std::max<Eigen::Index>(1, winding.size());
+    frame.quality["inside_fraction"] =
+        static_cast<double>(inside) / std::max<Eigen::Index>(1, winding.size());
   }
   // How much the per-frame transforms alone explain: skinning error against the aligned source.
   Rig probe;
@@ -119,15 +130,18 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   probe.weights = source.weights;
   const Vertices skinned = skin_vertices(probe, frame.global);
   const double diagonal = bounding_box(source.mesh.V).diagonal();
-  frame.quality["skinning_fit_rmse"] =
-      std::sqrt((skinned - frame.aligned).squaredNorm() / std::max<Eigen::Index>(1, skinned.rows())) / diagonal;
+  frame.quality["skinning_fit_rmse"] = std::sqrt((skinned - frame.aligned).squaredNorm() /
+                                                 std::max<Eigen::Index>(1, skinned.rows())) /
+                                       diagonal;
 }
 
 // The source's features for point-set targets, made once (by whichever frame comes first).
-const ShapeFeatures& point_set_source_features(const SourceResult& source) {
+const ShapeFeatures& point_set_source_features(const SourceResult& source,
+                                               const CorrespondenceOptions& options) {
   auto& lazy = *source.point_set_source;
   std::call_once(lazy.once, [&] {
-    lazy.features = std::make_shared<const ShapeFeatures>(source_features_for_point_sets(*source.features));
+    lazy.features = std::make_shared<const ShapeFeatures>(
+        source_features_for_point_sets(*source.features, options));
   });
   return *lazy.features;
 }
@@ -142,8 +156,10 @@ std::shared_ptr<FrameResult> new_frame(int index, const std::string& file, Mesh 
 
 }  // namespace
 
-std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index, const std::string& file,
-                                                 Mesh target, const JobOptions& options, const CancelToken& cancel) {
+std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index,
+                                                 const std::string& file, Mesh target,
+                                                 const JobOptions& options,
+                                                 const CancelToken& cancel) {
   auto frame = new_frame(index, file, std::move(target));
   cancel.throw_if_cancelled();
   if (!source.features || source.skeleton.size() == 0) {
@@ -153,14 +169,17 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
   try {
     const auto start = std::chrono::steady_clock::now();
     const ShapeFeatures features = target_features(frame->mesh, options.correspondence, &cancel);
-    for (const auto& [stage, ms] : features.timings_ms) frame->timings_ms["features: " + stage] = ms;
+    for (const auto& [stage, ms] : features.timings_ms)
+      frame->timings_ms["features: " + stage] = ms;
     const ShapeFeatures* source_features = source.features.get();
     if (frame->mesh.is_point_set()) {
       frame->surface = std::make_shared<const Mesh>(features.mesh);
-      source_features = &point_set_source_features(source);
+      source_features = &point_set_source_features(source, options.correspondence);
     }
-    CorrespondenceResult r = correspond(*source_features, features, options.correspondence, &cancel);
-    frame->symmetry = r.mirrored_intrinsic_best ? "intrinsic best rejected (mirror)" : "intrinsic best kept";
+    CorrespondenceResult r =
+        correspond(*source_features, features, options.correspondence, &cancel);
+    frame->symmetry =
+        r.mirrored_intrinsic_best ? "intrinsic best rejected (mirror)" : "intrinsic best kept";
     cancel.throw_if_cancelled();
     finish_frame(source, *frame, std::move(r), options);
     frame->timings_ms["total"] = elapsed_ms(start);
@@ -172,19 +191,22 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
   return frame;
 }
 
-std::shared_ptr<const FrameResult> track_frame(const SourceResult& source, const FrameResult& neighbour,
-                                               const FrameResult& frame_in, const JobOptions& options,
+std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
+                                               const FrameResult& neighbour,
+                                               const FrameResult& frame_in,
+                                               const JobOptions& options,
                                                const CancelToken& cancel) {
   auto frame = new_frame(frame_in.index, frame_in.file, frame_in.mesh);
   frame->surface = frame_in.surface;
   try {
     const auto start = std::chrono::steady_clock::now();
     const bool point_set = frame->mesh.is_point_set();
-    if (point_set && !frame->surface) frame->surface = std::make_shared<const Mesh>(point_set_surface(frame->mesh.V));
-    CorrespondenceResult r =
-        correspond_from_prior(point_set ? point_set_source_features(source) : *source.features,
-                              point_set ? *frame->surface : frame->mesh, neighbour.aligned,
-                              options.correspondence, &cancel);
+    if (point_set && !frame->surface)
+      frame->surface = std::make_shared<const Mesh>(point_set_surface(frame->mesh.V));
+    CorrespondenceResult r = correspond_from_prior(
+        point_set ? point_set_source_features(source, options.correspondence) : *source.features,
+        point_set ? *frame->surface : frame->mesh, neighbour.aligned, options.correspondence,
+        &cancel);
     r.confidence = neighbour.symmetry_confidence;
     frame->symmetry = "from neighbouring frame " + std::to_string(neighbour.index);
     finish_frame(source, *frame, std::move(r), options);
@@ -197,8 +219,10 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source, const
   return frame;
 }
 
-Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
-                 const JobOptions& options, const CancelToken* cancel, std::vector<double>* fit_history) {
+Rig assemble_rig(const SourceResult& source,
+                 const std::vector<std::shared_ptr<const FrameResult>>& frames,
+                 const JobOptions& options, const CancelToken* cancel,
+                 std::vector<double>* fit_history) {
   Rig rig;
   rig.source_file = source.file;
   rig.bind_mesh = source.mesh;
@@ -223,7 +247,8 @@ Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<c
   if (options.refine_rig && !fit.empty()) {
     RigRefineOptions refine = options.refine;
     refine.threads = options.threads;
-    const auto history = refine_rig(source.mesh.V, source.skeleton, rig.weights, fit, refine, cancel);
+    const auto history =
+        refine_rig(source.mesh.V, source.skeleton, rig.weights, fit, refine, cancel);
     for (size_t t = 0; t < fit.size(); ++t) rig.frames[t].global = std::move(fit[t].global);
     if (fit_history) {
       const double diagonal = bounding_box(source.mesh.V).diagonal();

@@ -52,8 +52,8 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
 
   // From here on as shape_features does for a mesh.
   t = Clock::now();
-  auto spectrum =
-      std::make_shared<Spectrum>(laplace_spectrum(*ops, options.spectrum_size, options.spectrum));
+  auto spectrum = std::make_shared<Spectrum>(
+      laplace_spectrum(*ops, options.point_set_spectrum_size, options.spectrum));
   f.spectrum = spectrum;
   f.timings_ms["spectrum"] = ms_since(t);
   check(cancel);

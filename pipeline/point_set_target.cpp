@@ -5,6 +5,8 @@
 #include "errors.h"
 #include "mesh_io.h"
 #include "point_set_features.h"
+#include "sihks.h"
+#include "spectrum.h"
 
 namespace bsc {
 
@@ -35,9 +37,20 @@ Mesh point_set_surface(const Vertices& P) {
   return surface;
 }
 
-ShapeFeatures source_features_for_point_sets(const ShapeFeatures& source) {
+ShapeFeatures source_features_for_point_sets(const ShapeFeatures& source,
+                                             const CorrespondenceOptions& options) {
   ShapeFeatures f = source;
+  if (f.operators && f.heat && f.fast_marching &&
+      (!f.spectrum || f.spectrum->size() != options.point_set_spectrum_size)) {
+    auto spectrum = std::make_shared<Spectrum>(
+        laplace_spectrum(*f.operators, options.point_set_spectrum_size, options.spectrum));
+    f.spectrum = spectrum;
+    f.sihks = scale_invariant_hks(*spectrum);
+    f.base_summary = f.sihks.col(0);
+    find_base_points(f, options);
+  }
   use_point_cloud_distances(f);
+  compute_base_pair_angles(f);
   return f;
 }
 

@@ -35,7 +35,9 @@ Mesh point_set_surface(const Vertices& P);
 // The source's features as seen by a point-set target: its distances to its base points
 // recomputed by the point-cloud heat method on its vertices (use_point_cloud_distances), so
 // both sides of the embedding share one discretisation of geodesics. Everything else is
-// shared with `source`.
-ShapeFeatures source_features_for_point_sets(const ShapeFeatures& source);
+// shared with `source`, except with options.point_set_spectrum_size eigenpairs where that
+// differs from the source's: then its SIHKS and base points are found again from them.
+ShapeFeatures source_features_for_point_sets(const ShapeFeatures& source,
+                                             const CorrespondenceOptions& options);
 
 }  // namespace bsc

@@ -20,11 +20,14 @@
 namespace bsc::cli {
 namespace {
 
-nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMesh& s, const LoadedMesh& t) {
+nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMesh& s,
+                                   const LoadedMesh& t) {
   nlohmann::ordered_json j;
   auto& pairs = j["base_points"] = nlohmann::ordered_json::array();
-  for (const auto& [a, b] : r.base_pairs) pairs.push_back({{"source", s.file_index[a]}, {"target", t.file_index[b]}});
-  j["symmetry"] = {{"decision", r.mirrored_intrinsic_best ? "mirror of the intrinsic best rejected" : "intrinsic best kept"},
+  for (const auto& [a, b] : r.base_pairs)
+    pairs.push_back({{"source", s.file_index[a]}, {"target", t.file_index[b]}});
+  j["symmetry"] = {{"decision", r.mirrored_intrinsic_best ? "mirror of the intrinsic best rejected"
+                                                          : "intrinsic best kept"},
                    {"orientation_score", r.orientation_score},
                    {"confidence", r.confidence}};
   j["embedding_residual"] = r.embedding_residual;
@@ -33,7 +36,8 @@ nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMe
 }
 
 void add_correspond_command(CLI::App& app, CommandRun& run) {
-  auto* cmd = app.add_subcommand("correspond", "Dense correspondence from a source mesh to a target mesh");
+  auto* cmd =
+      app.add_subcommand("correspond", "Dense correspondence from a source mesh to a target mesh");
   struct Options {
     std::string source, target, out;
     bool json = false;
@@ -43,18 +47,25 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("SOURCE", o->source, "Source mesh")->required();
-  cmd->add_option("TARGET", o->target, "Target mesh or point set (a file with vertices and no faces)")->required();
-  cmd->add_option("--out", o->out, "Map file: line i holds the target vertex of source vertex i")->required();
-  cmd->add_flag("--json", o->json, "Print per-stage timings, base points and the symmetry decision as JSON");
-  cmd->add_flag("--as-points", o->as_points, "Use the target's vertices as a point set (its faces dropped)");
+  cmd->add_option("TARGET", o->target,
+                  "Target mesh or point set (a file with vertices and no faces)")
+      ->required();
+  cmd->add_option("--out", o->out, "Map file: line i holds the target vertex of source vertex i")
+      ->required();
+  cmd->add_flag("--json", o->json,
+                "Print per-stage timings, base points and the symmetry decision as JSON");
+  cmd->add_flag("--as-points", o->as_points,
+                "Use the target's vertices as a point set (its faces dropped)");
   add_max_vertices_option(cmd, o->max_vertices);
-  cmd->add_flag("--paper-only", o->paper_only,
-                "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
+  cmd->add_flag(
+      "--paper-only", o->paper_only,
+      "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
   cmd->callback([&run, o] {
     run = [o] {
       LoadOptions load;
       load.max_vertices = o->max_vertices;
-      const LoadedMesh s = load_mesh(o->source, load), t = load_target(o->target, load, o->as_points);
+      const LoadedMesh s = load_mesh(o->source, load),
+                       t = load_target(o->target, load, o->as_points);
       CorrespondenceOptions options;
       options.register_surfaces = !o->paper_only;
       auto& cancel = interrupt_token();
@@ -65,7 +76,7 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       } catch (const std::invalid_argument& e) {
         throw InputError(o->target, e.what());  // a point set spanning no surface
       }
-      if (t.mesh.is_point_set()) fs = source_features_for_point_sets(fs);
+      if (t.mesh.is_point_set()) fs = source_features_for_point_sets(fs, options);
       const CorrespondenceResult r = correspond(fs, ft, options, &cancel);
       // Lines follow the source file's numbering; vertices the loader dropped get -1.
       int file_vertices = 0;

@@ -4,12 +4,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <memory>
-#include <numeric>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <numeric>
 
 #include "atomic_file.h"
 #include "cli_support.h"
@@ -26,8 +26,9 @@ namespace bsc::cli {
 namespace {
 
 void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
-  auto* cmd = app.add_subcommand("eval-correspond",
-                                 "Correspondence error against the identity map (frames sharing one connectivity)");
+  auto* cmd = app.add_subcommand(
+      "eval-correspond",
+      "Correspondence error against the identity map (frames sharing one connectivity)");
   struct Options {
     std::string source;
     std::vector<std::string> targets;
@@ -41,16 +42,22 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("SOURCE", o->source, "Source mesh")->required();
-  cmd->add_option("TARGET", o->targets, "Target meshes: files, a directory or a glob")->required()->expected(1, -1);
+  cmd->add_option("TARGET", o->targets, "Target meshes: files, a directory or a glob")
+      ->required()
+      ->expected(1, -1);
   cmd->add_option("--threads", o->threads, "Worker threads (0: every core)");
-  cmd->add_option("--stride", o->stride, "Evaluate every stride-th source vertex (1: all)")->check(CLI::PositiveNumber);
-  cmd->add_option("--errors-out", o->errors_out, "Write the worst frame's per-vertex error (one line per vertex) here");
+  cmd->add_option("--stride", o->stride, "Evaluate every stride-th source vertex (1: all)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--errors-out", o->errors_out,
+                  "Write the worst frame's per-vertex error (one line per vertex) here");
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_flag("--keep-order", o->keep_order, "Keep the targets in the given order");
   cmd->add_flag("--as-points", o->as_points,
-                "Correspond to the targets' vertices as point sets (faces dropped); errors still measured on the meshes");
-  cmd->add_flag("--paper-only", o->paper_only,
-                "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
+                "Correspond to the targets' vertices as point sets (faces dropped); errors still "
+                "measured on the meshes");
+  cmd->add_flag(
+      "--paper-only", o->paper_only,
+      "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
   cmd->callback([&run, o] {
     run = [o] {
       auto files = expand_sequence(o->targets, o->keep_order);
@@ -59,7 +66,8 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
       options.register_surfaces = !o->paper_only;
       auto& cancel = interrupt_token();
       const ShapeFeatures fs_mesh = shape_features(s.mesh, options, true, &cancel);
-      const ShapeFeatures fs = o->as_points ? source_features_for_point_sets(fs_mesh) : fs_mesh;
+      const ShapeFeatures fs =
+          o->as_points ? source_features_for_point_sets(fs_mesh, options) : fs_mesh;
       struct Row {
         std::string file;
         MapError error;
@@ -77,20 +85,25 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
           const auto start = std::chrono::steady_clock::now();
           const LoadedMesh t = load_mesh(files[i]);
           if (t.mesh.num_vertices() != s.mesh.num_vertices())
-            throw InputError(files[i].string(), "has a different vertex count: the identity is not a ground truth");
+            throw InputError(files[i].string(),
+                             "has a different vertex count: the identity is not a ground truth");
           Mesh points;
           points.V = t.mesh.V;
-          const ShapeFeatures ft = target_features(o->as_points ? points : t.mesh, options, &cancel);
+          const ShapeFeatures ft =
+              target_features(o->as_points ? points : t.mesh, options, &cancel);
           rows[i].result = correspond(fs, ft, options, &cancel);
-          rows[i].ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+          rows[i].ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                  .count();
           std::vector<int> truth(s.mesh.num_vertices());
           std::iota(truth.begin(), truth.end(), 0);
           // Errors on the target mesh's own geodesics, whatever the correspondence used.
           std::unique_ptr<FastMarching> mesh_geodesics;
           if (o->as_points) mesh_geodesics = std::make_unique<FastMarching>(t.mesh.V, t.mesh.F);
-          const double sqrt_area = o->as_points ? std::sqrt(surface_area(t.mesh.V, t.mesh.F)) : ft.sqrt_area;
-          rows[i].error = geodesic_map_error(mesh_geodesics ? *mesh_geodesics : *ft.fast_marching, sqrt_area,
-                                             rows[i].result.map, truth, o->stride);
+          const double sqrt_area =
+              o->as_points ? std::sqrt(surface_area(t.mesh.V, t.mesh.F)) : ft.sqrt_area;
+          rows[i].error = geodesic_map_error(mesh_geodesics ? *mesh_geodesics : *ft.fast_marching,
+                                             sqrt_area, rows[i].result.map, truth, o->stride);
         } catch (const InputError& e) {
           rows[i].problem = e.what();
         }
@@ -155,17 +168,20 @@ void add_eval_correspond_command(CLI::App& app, CommandRun& run) {
         std::cout << std::fixed << std::setprecision(4);
         for (const auto& e : j["frames"]) {
           if (e.contains("error")) {
-            std::cout << e["file"].get<std::string>() << "  error: " << e["error"].get<std::string>() << '\n';
+            std::cout << e["file"].get<std::string>()
+                      << "  error: " << e["error"].get<std::string>() << '\n';
             continue;
           }
-          std::cout << e["file"].get<std::string>() << "  mean " << e["mean"].get<double>() << "  <0.05 "
-                    << e["under_0.05"].get<double>() << "  <0.10 " << e["under_0.10"].get<double>() << "  <0.25 "
-                    << e["under_0.25"].get<double>() << (e["failed"].get<bool>() ? "  FAILED" : "") << '\n';
+          std::cout << e["file"].get<std::string>() << "  mean " << e["mean"].get<double>()
+                    << "  <0.05 " << e["under_0.05"].get<double>() << "  <0.10 "
+                    << e["under_0.10"].get<double>() << "  <0.25 " << e["under_0.25"].get<double>()
+                    << (e["failed"].get<bool>() ? "  FAILED" : "") << '\n';
         }
-        std::cout << "frames " << counted << "  mean error " << sum / counted << "  (best " << lo << ", worst " << worst
-                  << ")  <0.05 " << f05 / counted << "  <0.10 " << f10 / counted << "  <0.25 " << f25 / counted
-                  << "  failed frames " << failed << "  median " << std::setprecision(0)
-                  << times[times.size() / 2] << " ms/frame\n";
+        std::cout << "frames " << counted << "  mean error " << sum / counted << "  (best " << lo
+                  << ", worst " << worst << ")  <0.05 " << f05 / counted << "  <0.10 "
+                  << f10 / counted << "  <0.25 " << f25 / counted << "  failed frames " << failed
+                  << "  median " << std::setprecision(0) << times[times.size() / 2]
+                  << " ms/frame\n";
       }
       return 0;
     };
