@@ -12,7 +12,8 @@ namespace bsc {
 namespace {
 
 // Skinned position of every vertex for one frame.
-Vertices skin(const Vertices& V, const Skeleton& skeleton, const SkinWeights& w, const std::vector<RigidTransform>& g) {
+Vertices skin(const Vertices& V, const Skeleton& skeleton, const SkinWeights& w,
+              const std::vector<RigidTransform>& g) {
   std::vector<Eigen::Matrix3d> R(g.size());
   for (size_t j = 0; j < g.size(); ++j) R[j] = g[j].rotation.toRotationMatrix();
   Vertices out(V.rows(), 3);
@@ -88,10 +89,12 @@ Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
 std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, SkinWeights& weights,
                                std::vector<RigFitFrame>& frames, const RigRefineOptions& options,
                                const CancelToken* cancel) {
-  const int n = static_cast<int>(V.rows()), J = skeleton.size(), T = static_cast<int>(frames.size());
+  const int n = static_cast<int>(V.rows()), J = skeleton.size(),
+            T = static_cast<int>(frames.size());
   std::vector<double> history;
   std::vector<Vertices> skinned(T);
-  parallel_for(T, options.threads, [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
+  parallel_for(T, options.threads,
+               [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
   history.push_back(rmse(skinned, frames));
   const SkinWeights initial = weights;
   const auto order = skeleton.topological_order();
@@ -101,10 +104,18 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   const double diagonal = bounding_box(V).diagonal();
   std::vector<std::unique_ptr<KdTree>> trees(T);
   std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> surface_normals(T);
+  // Per frame and vertex: the surface vertex nearest to the map target, whose normal the
+  // skinned vertex's closest point must agree with (the targets do not change: found once).
+  std::vector<std::vector<int>> reference(T);
   parallel_for(T, options.threads, [&](int t) {
     if (!frames[t].surface) return;
     trees[t] = std::make_unique<KdTree>(frames[t].surface->V);
     surface_normals[t] = vertex_normals(frames[t].surface->V, frames[t].surface->F);
+    reference[t].resize(frames[t].targets.rows());
+    for (Eigen::Index i = 0; i < frames[t].targets.rows(); ++i) {
+      const Eigen::Vector3d prior = frames[t].targets.row(i).transpose();
+      reference[t][i] = trees[t]->nearest(prior.data());
+    }
   });
   std::vector<Vertices> fit_targets(T);
   auto update_targets = [&](int t) {
@@ -122,15 +133,15 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
       trees[t]->nearest(xi.data(), 4, idx, d2);
       const Eigen::Vector3d prior = frames[t].targets.row(i).transpose();
       // Reference normal: the surface normal at the map target (nearest surface vertex to it).
-      const int ref = trees[t]->nearest(prior.data());
-      const Eigen::Vector3d nref = surface_normals[t].row(ref).transpose();
+      const Eigen::Vector3d nref = surface_normals[t].row(reference[t][i]).transpose();
       for (size_t c = 0; c < idx.size(); ++c) {
         if (std::sqrt(d2[c]) > max_d) break;
         const Eigen::Vector3d nj = surface_normals[t].row(idx[c]).transpose();
         if (nj.dot(nref) < options.surface_min_normal_dot) continue;
         const Eigen::Vector3d yj = S.V.row(idx[c]).transpose();
         const Eigen::Vector3d on_plane = xi - nj * nj.dot(xi - yj);
-        fit_targets[t].row(i) = (options.surface_weight * on_plane + (1 - options.surface_weight) * prior).transpose();
+        fit_targets[t].row(i) =
+            (options.surface_weight * on_plane + (1 - options.surface_weight) * prior).transpose();
         break;
       }
     }
@@ -176,7 +187,8 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         if (options.rigid_bones && parent >= 0) {
           // The joint stays where its parent's bone carries it (bone lengths constant);
           // only the rotation about it is fitted.
-          const Eigen::Vector3d q = g[parent].rotation * (skeleton.joints[j].position - skeleton.joints[parent].position) +
+          const Eigen::Vector3d q = g[parent].rotation * (skeleton.joints[j].position -
+                                                          skeleton.joints[parent].position) +
                                     g[parent].translation;
           // The bone should also point at its children's transferred positions: they keep
           // the articulated joints following the (well-centred) transfer.
@@ -195,7 +207,8 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
           if (terms.size() < 3 || total <= 0) continue;
           // The joint's own position as one more weighted correspondence.
           const double pivot = options.joint_pivot_weight * total;
-          const Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = frames[t].joints.row(j).transpose();
+          const Eigen::Vector3d pa = Eigen::Vector3d::Zero(),
+                                pb = frames[t].joints.row(j).transpose();
           ca = (ca + pivot * pa) / (total + pivot);
           cb = (cb + pivot * pb) / (total + pivot);
           for (const auto& term : terms) H += term.w * (term.a - ca) * (term.b - cb).transpose();
@@ -208,7 +221,9 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         // Keep `current` in step with the new transform of j.
         for (const auto& term : terms) {
           const double w = std::sqrt(term.w);
-          current.row(term.i) += (w * (R * term.a + updated.translation - (Rj * term.a + g[j].translation))).transpose();
+          current.row(term.i) +=
+              (w * (R * term.a + updated.translation - (Rj * term.a + g[j].translation)))
+                  .transpose();
         }
         g[j] = updated;
       }
@@ -241,12 +256,14 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         for (int t = 0; t < T; ++t)
           for (int m = 0; m < c; ++m) {
             const int j = cand[m];
-            A.block<3, 1>(3 * t, m) = R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
-                                      frames[t].global[j].translation;
+            A.block<3, 1>(3 * t, m) =
+                R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
+                frames[t].global[j].translation;
           }
         for (int t = 0; t < T; ++t) b.segment<3>(3 * t) = fit_targets[t].row(i).transpose();
         // Prior rows: scale so that `prior` is relative to one frame's typical magnitude.
-        const double scale = prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
+        const double scale =
+            prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
         A.block(3 * T, 0, c, c) = scale * Eigen::MatrixXd::Identity(c, c);
         for (int m = 0; m < c; ++m) {
           double w0 = 0;
@@ -272,7 +289,8 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         }
       });
     }
-    parallel_for(T, options.threads, [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
+    parallel_for(T, options.threads,
+                 [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
     history.push_back(rmse(skinned, frames));
   }
   return history;
