@@ -16,11 +16,9 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
   const int J = static_cast<int>(global.size());
   if (surface.num_faces() == 0 || transferred.rows() != J) return 0;
   const bool hierarchy = static_cast<int>(parents.size()) == J;
-  Vertices probe(1, 3);
-  auto inside_at = [&](const Eigen::Vector3d& x) {
-    probe.row(0) = x.transpose();
-    return is_inside(winding_numbers(surface.V, surface.F, probe, 1)[0]);
-  };
+  // Many points (bisections) against one surface: the hierarchy pays for itself.
+  const WindingNumberTree winding(surface.V, surface.F);
+  auto inside_at = [&](const Eigen::Vector3d& x) { return is_inside(winding(x)); };
   // Bisection for the first inside point of path(s), s in [0, 1], path(1) inside; then a
   // little past the crossing so that the joint is inside, not on the surface.
   auto crossing = [&](const auto& path) {
@@ -32,7 +30,7 @@ int pull_joints_inside(std::vector<RigidTransform>& global, const Vertices& tran
     return std::min(1.0, inside + kMargin);
   };
   const auto children = hierarchy ? children_of(parents) : std::vector<std::vector<int>>(J);
-  const Eigen::VectorXd at_transfer = winding_numbers(surface.V, surface.F, transferred, 1);
+  const Eigen::VectorXd at_transfer = winding(transferred, 1);
   int moved = 0;
   // Parents before children, so that a turned subtree is checked again below.
   std::vector<int> order = hierarchy ? root_first_order(parents) : std::vector<int>();

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <random>
 
 #include "test_support.h"
 #include "winding_number.h"
@@ -47,12 +48,12 @@ TEST(WindingNumber, HalfForTheCentreOfAHemisphere) {
 }
 
 TEST(WindingNumber, SolidAngleOfAnOctantFaceIsAnEighthOfTheSphere) {
-  const double omega = solid_angle(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
-                                   Eigen::Vector3d(0, 0, 1));
+  const double omega = solid_angle(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0),
+                                   Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1));
   // Seen from the origin the flat triangle covers exactly the spherical octant: 4 pi / 8.
   EXPECT_NEAR(omega, std::numbers::pi / 2, 1e-12);
-  EXPECT_NEAR(solid_angle(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 1, 0),
-                          Eigen::Vector3d(1, 0, 0)),
+  EXPECT_NEAR(solid_angle(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1),
+                          Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(1, 0, 0)),
               -omega, 1e-12);
 }
 
@@ -66,6 +67,60 @@ TEST(WindingNumber, BatchedAgreesWithSingleOnEveryThreadCount) {
     EXPECT_NEAR(one[i], winding_number(s.V, s.F, P.row(i).transpose()), 1e-12);
     EXPECT_DOUBLE_EQ(one[i], two[i]);
   }
+}
+
+}  // namespace
+}  // namespace bsc
+
+namespace bsc {
+namespace {
+
+// The hierarchy must give the brute-force sum wherever the point is: inside, outside, near
+// the surface, on closed meshes, on an open one and on a soup with flipped triangles.
+void expect_tree_matches_brute_force(const Mesh& m, const char* what) {
+  const WindingNumberTree tree(m.V, m.F);
+  std::mt19937 rng(11);
+  const Eigen::Vector3d lo = m.V.colwise().minCoeff().transpose(),
+                        hi = m.V.colwise().maxCoeff().transpose();
+  std::uniform_real_distribution<double> unit(-0.25, 1.25);
+  std::uniform_int_distribution<int> vertex(0, static_cast<int>(m.V.rows()) - 1);
+  std::normal_distribution<double> jitter(0.0, 1e-3);
+  Vertices points(400, 3);
+  for (int i = 0; i < 400; ++i) {
+    if (i % 2 == 0) {
+      for (int d = 0; d < 3; ++d) points(i, d) = lo[d] + unit(rng) * (hi[d] - lo[d]);
+    } else {  // close to the surface
+      points.row(i) = m.V.row(vertex(rng));
+      for (int d = 0; d < 3; ++d) points(i, d) += jitter(rng);
+    }
+  }
+  const Eigen::VectorXd brute = winding_numbers(m.V, m.F, points, 1);
+  const Eigen::VectorXd fast = tree(points, 2);
+  for (int i = 0; i < 400; ++i) ASSERT_NEAR(fast[i], brute[i], 1e-9) << what << ", point " << i;
+  EXPECT_GT((brute.array() > 0.5).count(), 20) << what;  // some points are inside
+}
+
+TEST(WindingNumberTree, MatchesTheBruteForceSum) {
+  expect_tree_matches_brute_force(test::icosphere(4), "sphere");
+  expect_tree_matches_brute_force(test::torus(48, 24, 1.0, 0.3), "torus");
+  expect_tree_matches_brute_force(test::capsule(2.0, 0.5, 12, 24), "capsule");
+  // Open: a third of the sphere's faces removed.
+  Mesh open = test::icosphere(4);
+  Faces kept(open.F.rows(), 3);
+  int k = 0;
+  for (Eigen::Index f = 0; f < open.F.rows(); ++f)
+    if (open.V.row(open.F(f, 0)).z() < 0.4) kept.row(k++) = open.F.row(f);
+  open.F = kept.topRows(k);
+  expect_tree_matches_brute_force(open, "open sphere");
+  // Soup: every fifth triangle flipped.
+  Mesh soup = test::capsule(2.0, 0.5, 12, 24);
+  for (Eigen::Index f = 0; f < soup.F.rows(); f += 5) std::swap(soup.F(f, 1), soup.F(f, 2));
+  expect_tree_matches_brute_force(soup, "soup");
+}
+
+TEST(WindingNumberTree, EmptyMeshGivesZero) {
+  const WindingNumberTree tree(Vertices(0, 3), Faces(0, 3));
+  EXPECT_EQ(tree(Eigen::Vector3d(0, 0, 0)), 0.0);
 }
 
 }  // namespace
