@@ -66,27 +66,19 @@ struct TreeImpl final : KdTree::Impl {
   }
 };
 
-}  // namespace
-
-// Dimensions known at compile time make nanoflann's distance loops unrolled: positions (3),
-// the final map's positions plus normals (6), and the correspondence's embeddings
-// (distances to k base points, plus up to 10 orientation features: k and k + 10 for
-// k <= 6). Other dimensions take the general tree.
-namespace {
-
-template <int Dim>
+// Dimensions known at compile time make nanoflann's distance loops unrolled. Only the
+// hot ones: positions (3) and the final map's positions plus normals (6); the
+// correspondence's embeddings (4-16) gained 0.3 % of its instructions, not worth a
+// nanoflann instantiation each (their compile time, above all under the sanitizers).
 std::unique_ptr<KdTree::Impl> make_tree(const Eigen::MatrixXd& points) {
-  if constexpr (Dim > 16) {
-    return std::make_unique<TreeImpl<-1>>(points);
-  } else {
-    if (points.cols() == Dim) return std::make_unique<TreeImpl<Dim>>(points);
-    return make_tree<Dim + 1>(points);
-  }
+  if (points.cols() == 3) return std::make_unique<TreeImpl<3>>(points);
+  if (points.cols() == 6) return std::make_unique<TreeImpl<6>>(points);
+  return std::make_unique<TreeImpl<-1>>(points);
 }
 
 }  // namespace
 
-KdTree::KdTree(const Eigen::MatrixXd& points) : impl_(make_tree<1>(points)) {}
+KdTree::KdTree(const Eigen::MatrixXd& points) : impl_(make_tree(points)) {}
 
 KdTree::~KdTree() = default;
 KdTree::KdTree(KdTree&&) noexcept = default;

@@ -245,21 +245,9 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
       if (start >= 0 && target_normals.row(start).dot(normals.row(i)) >= options.min_normal_dot) {
         // The vertex moved a little since the last step: descend from its last target
         // vertex along the target's edges, through vertices whose normals still agree.
-        int j = start;
-        double best = (target_points.row(j) - xi.transpose()).squaredNorm();
-        for (bool moved = true; moved;) {
-          moved = false;
-          const int from = j;
-          for (int e = adjacency.offsets[from]; e < adjacency.offsets[from + 1]; ++e) {
-            const int k = adjacency.neighbors[e];
-            const double dk = (target_points.row(k) - xi.transpose()).squaredNorm();
-            if (dk < best && target_normals.row(k).dot(normals.row(i)) >= options.min_normal_dot) {
-              best = dk;
-              j = k;
-              moved = true;
-            }
-          }
-        }
+        const auto [j, best] =
+            descend_to_nearest(target_points, target_normals, adjacency, start, xi,
+                               normals.row(i).transpose(), options.min_normal_dot);
         idx.assign(1, j);
         d2.assign(1, best);
       } else {

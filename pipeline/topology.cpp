@@ -61,8 +61,10 @@ std::vector<EdgeUse> edge_uses(const Faces& F) {
       for (; it != end && it->b == e.b; ++it) {
         ++e.faces;
         e.forward += it->forward ? 1 : 0;
-        if (e.first_face < 0) e.first_face = it->face;
-        else if (e.second_face < 0) e.second_face = it->face;
+        if (e.first_face < 0)
+          e.first_face = it->face;
+        else if (e.second_face < 0)
+          e.second_face = it->face;
       }
       edges.push_back(e);
     }
@@ -123,6 +125,29 @@ int connected_components(int num_vertices, const Faces& F, std::vector<int>& lab
     label[v] = root_label[r];
   }
   return count;
+}
+
+std::pair<int, double> descend_to_nearest(const Vertices& points,
+                                          const Eigen::Matrix<double, Eigen::Dynamic, 3>& normals,
+                                          const VertexAdjacency& adjacency, int start,
+                                          const Eigen::Vector3d& x, const Eigen::Vector3d& normal,
+                                          double min_dot) {
+  int j = start;
+  double best = (points.row(j) - x.transpose()).squaredNorm();
+  for (bool moved = true; moved;) {
+    moved = false;
+    const int from = j;
+    for (int e = adjacency.offsets[from]; e < adjacency.offsets[from + 1]; ++e) {
+      const int k = adjacency.neighbors[e];
+      const double dk = (points.row(k) - x.transpose()).squaredNorm();
+      if (dk < best && normals.row(k).dot(normal.transpose()) >= min_dot) {
+        best = dk;
+        j = k;
+        moved = true;
+      }
+    }
+  }
+  return {j, best};
 }
 
 }  // namespace bsc

@@ -1,5 +1,6 @@
 #pragma once
 // Combinatorial structure of a triangle mesh: edges, adjacency, components.
+#include <utility>
 #include <vector>
 
 #include "mesh.h"
@@ -22,8 +23,8 @@ class DisjointSets {
 // Undirected edge (a < b) with how its faces use it.
 struct EdgeUse {
   int a = 0, b = 0;
-  int faces = 0;          // number of incident faces
-  int forward = 0;        // incident faces that traverse it a -> b
+  int faces = 0;    // number of incident faces
+  int forward = 0;  // incident faces that traverse it a -> b
   int first_face = -1, second_face = -1;
 };
 
@@ -40,6 +41,17 @@ struct VertexAdjacency {
   int degree(int v) const { return offsets[v + 1] - offsets[v]; }
 };
 VertexAdjacency vertex_adjacency(int num_vertices, const Faces& F);
+
+// Greedy descent from vertex `start` along the edges towards `x`, through vertices whose
+// normal agrees with `normal` (dot >= min_dot): a local minimum of the distance, which is
+// the nearest such vertex when x is near the surface and start is near x (a step of a
+// registration from its last pairs). Returns the vertex and its squared
+// distance; `start` itself is taken whatever its normal.
+std::pair<int, double> descend_to_nearest(const Vertices& points,
+                                          const Eigen::Matrix<double, Eigen::Dynamic, 3>& normals,
+                                          const VertexAdjacency& adjacency, int start,
+                                          const Eigen::Vector3d& x, const Eigen::Vector3d& normal,
+                                          double min_dot);
 
 // Compressed vertex -> incident faces.
 VertexAdjacency vertex_faces(int num_vertices, const Faces& F);
