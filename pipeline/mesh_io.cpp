@@ -6,12 +6,12 @@
 #include <OpenMesh/Core/System/omstream.hh>
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
-#include <cstdlib>
-#include <climits>
-#include <cerrno>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -34,7 +34,9 @@ namespace OMIO = OpenMesh::IO;
 class RawImporter final : public OMIO::BaseImporter {
  public:
   RawImporter(RawMesh& raw, long long max_vertices)
-      : raw_(raw), max_vertices_(max_vertices), max_triangles_(kFacesPerVertexLimit * max_vertices) {}
+      : raw_(raw),
+        max_vertices_(max_vertices),
+        max_triangles_(kFacesPerVertexLimit * max_vertices) {}
 
   // Set when the file holds more vertices or faces than the limit: the rest of the file is
   // then read without being stored (OpenMesh's readers cannot be stopped from outside).
@@ -52,13 +54,16 @@ class RawImporter final : public OMIO::BaseImporter {
     return OM::VertexHandle(static_cast<int>(raw_.points.size()) - 1);
   }
   OM::VertexHandle add_vertex() override { return add_vertex(OM::Vec3d(0, 0, 0)); }
-  OM::HalfedgeHandle add_edge(OM::VertexHandle, OM::VertexHandle) override { return OM::HalfedgeHandle(); }
+  OM::HalfedgeHandle add_edge(OM::VertexHandle, OM::VertexHandle) override {
+    return OM::HalfedgeHandle();
+  }
   OM::FaceHandle add_face(const VHandles& corners) override {
     if (corners.size() < 3) {
       ++raw_.short_faces;
       return OM::FaceHandle();
     }
-    if (over_limit_ || static_cast<long long>(raw_.triangles.size() + corners.size()) > max_triangles_) {
+    if (over_limit_ ||
+        static_cast<long long>(raw_.triangles.size() + corners.size()) > max_triangles_) {
       over_limit_ = true;
       return OM::FaceHandle();
     }
@@ -78,8 +83,10 @@ class RawImporter final : public OMIO::BaseImporter {
   size_t n_edges() const override { return 0; }
 
   // Attributes the pipeline does not use.
-  void add_face_texcoords(OM::FaceHandle, OM::VertexHandle, const std::vector<OM::Vec2f>&) override {}
-  void add_face_texcoords(OM::FaceHandle, OM::VertexHandle, const std::vector<OM::Vec3f>&) override {}
+  void add_face_texcoords(OM::FaceHandle, OM::VertexHandle,
+                          const std::vector<OM::Vec2f>&) override {}
+  void add_face_texcoords(OM::FaceHandle, OM::VertexHandle,
+                          const std::vector<OM::Vec3f>&) override {}
   void set_face_texindex(OM::FaceHandle, int) override {}
   void set_halfedge(OM::VertexHandle, OM::HalfedgeHandle) override {}
   void set_normal(OM::VertexHandle, const OM::Vec3f&) override {}
@@ -200,7 +207,7 @@ void check_obj_counts(const std::filesystem::path& path, long long max_vertices)
   std::vector<char> buffer(1 << 20);
   long long vertices = 0, faces = 0;
   char previous = '\n', record = 0;  // record: the first character of the current line
-  bool at_second = false;             // the next character decides "v " / "f "
+  bool at_second = false;            // the next character decides "v " / "f "
   while (in) {
     in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     const std::streamsize got = in.gcount();
@@ -209,8 +216,10 @@ void check_obj_counts(const std::filesystem::path& path, long long max_vertices)
       if (at_second) {
         at_second = false;
         if (c == ' ' || c == '\t') {
-          if (record == 'v') ++vertices;
-          else ++faces;
+          if (record == 'v')
+            ++vertices;
+          else
+            ++faces;
         }
       }
       if (previous == '\n' && (c == 'v' || c == 'f')) {
@@ -221,8 +230,9 @@ void check_obj_counts(const std::filesystem::path& path, long long max_vertices)
     }
   }
   if (vertices > max_vertices || faces > kFacesPerVertexLimit * max_vertices)
-    throw InputError(path.string(), "holds " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
-                                        " faces, more than the limit of " + std::to_string(max_vertices) +
+    throw InputError(path.string(), "holds " + std::to_string(vertices) + " vertices and " +
+                                        std::to_string(faces) + " faces, more than the limit of " +
+                                        std::to_string(max_vertices) +
                                         " vertices (see --max-vertices)");
 }
 
@@ -242,14 +252,14 @@ RawMesh read_xyz(const std::filesystem::path& path, long long max_vertices) {
     double xyz[3];
     for (double& value : xyz) {
       if (!(fields >> token)) {
-        throw InputError(path.string(), "line " + std::to_string(line_number) +
-                                            ": expected three coordinates");
+        throw InputError(path.string(),
+                         "line " + std::to_string(line_number) + ": expected three coordinates");
       }
       char* end = nullptr;
       value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0') {
-        throw InputError(path.string(), "line " + std::to_string(line_number) +
-                                            ": " + printable_token(token) + " is not a number");
+        throw InputError(path.string(), "line " + std::to_string(line_number) + ": " +
+                                            printable_token(token) + " is not a number");
       }
     }
     if (static_cast<long long>(raw.points.size()) >= max_vertices)
@@ -270,13 +280,16 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
   auto check_numbers = [&](std::istringstream& fields) -> std::string {
     for (int k = 0; k < 3; ++k) {
       std::string token;
-      if (!(fields >> token)) return "line " + std::to_string(line_number) + ": a vertex needs three coordinates";
+      if (!(fields >> token))
+        return "line " + std::to_string(line_number) + ": a vertex needs three coordinates";
       char* end = nullptr;
       const double value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0')
-        return "line " + std::to_string(line_number) + ": " + printable_token(token) + " is not a number";
+        return "line " + std::to_string(line_number) + ": " + printable_token(token) +
+               " is not a number";
       if (!std::isfinite(value))
-        return "line " + std::to_string(line_number) + ": non-finite coordinate " + printable_token(token) + " (NaN or Inf)";
+        return "line " + std::to_string(line_number) + ": non-finite coordinate " +
+               printable_token(token) + " (NaN or Inf)";
     }
     return {};
   };
@@ -315,6 +328,33 @@ static void check_ply_ascii_body(const std::filesystem::path& path) {
   if (text.find("format ascii") == std::string::npos) return;
   const auto end = text.find("end_header");
   if (end == std::string::npos) return;  // the header check has refused it already
+  // The elements' layouts, for the list counts below: per element its record count and
+  // per property whether it is a list.
+  struct Element {
+    long long count = 0;
+    std::vector<bool> lists;
+  };
+  std::vector<Element> elements;
+  {
+    std::istringstream header(text.substr(0, end));
+    std::string line;
+    while (std::getline(header, line)) {
+      std::istringstream words(line);
+      std::string word;
+      words >> word;
+      if (word == "element") {
+        std::string name;
+        Element e;
+        words >> name >> e.count;
+        elements.push_back(e);
+      } else if (word == "property" && !elements.empty()) {
+        std::string kind;
+        words >> kind;
+        elements.back().lists.push_back(kind == "list");
+      }
+    }
+  }
+  std::vector<std::string> tokens;
   const char* p = text.data() + end + 10;
   const char* const last = text.data() + text.size();
   while (p < last) {
@@ -329,22 +369,41 @@ static void check_ply_ascii_body(const std::filesystem::path& path) {
     if (integer) {
       const long long value = std::strtoll(token.c_str(), &parsed, 10);
       if (errno == ERANGE || parsed != token.c_str() + token.size() || std::llabs(value) > INT_MAX)
-        throw InputError(path.string(), "not a valid .ply file: the integer '" + token.substr(0, 24) +
-                                            "' is out of range");
+        throw InputError(path.string(), "not a valid .ply file: the integer '" +
+                                            token.substr(0, 24) + "' is out of range");
     } else {
       std::strtod(token.c_str(), &parsed);
       if (parsed != token.c_str() + token.size())
-        throw InputError(path.string(), "not a valid .ply file: '" + token.substr(0, 24) + "' is not a number");
+        throw InputError(path.string(),
+                         "not a valid .ply file: '" + token.substr(0, 24) + "' is not a number");
     }
+    tokens.push_back(token);
   }
+  // Every list's count must be a count of the values that follow: OpenMesh's reader trusts
+  // it (a count of -1 made it grow one face's index list until memory ran out).
+  size_t next = 0;
+  for (const Element& e : elements)
+    for (long long r = 0; r < e.count && next < tokens.size(); ++r)
+      for (bool list : e.lists) {
+        if (next >= tokens.size()) break;
+        const std::string& token = tokens[next++];
+        if (!list) continue;
+        char* parsed = nullptr;
+        const long long n = std::strtoll(token.c_str(), &parsed, 10);
+        if (parsed != token.c_str() + token.size() || n < 0 ||
+            n > static_cast<long long>(tokens.size() - next))
+          throw InputError(path.string(), "not a valid .ply file: the list length '" +
+                                              token.substr(0, 24) +
+                                              "' is not a count of the values that follow");
+        next += static_cast<size_t>(n);
+      }
 }
 
 RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices) {
   max_vertices = std::clamp<long long>(max_vertices, 1, kMaxFileVertices);
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw InputError(path.string(), "no such file");
+  if (ec || !std::filesystem::exists(status)) throw InputError(path.string(), "no such file");
   if (std::filesystem::is_directory(status))
     throw InputError(path.string(), "is a directory, not a mesh file");
   if (!std::filesystem::is_regular_file(status))
@@ -362,8 +421,8 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
       throw InputError(path.string(), "the file is empty");
     }
     if (!is_supported_mesh_extension(ext)) {
-      throw InputError(path.string(), "unknown mesh format '." + ext +
-                                          "' (supported: .obj .off .ply .stl .xyz)");
+      throw InputError(path.string(),
+                       "unknown mesh format '." + ext + "' (supported: .obj .off .ply .stl .xyz)");
     }
     check_mesh_header(path.string(), ext, head, std::filesystem::file_size(path, ec), max_vertices);
     first_line = first_record_line(head);
@@ -372,11 +431,13 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
   if (ext == "obj") check_obj_counts(path, max_vertices);
   if (ext == "ply") check_ply_ascii_body(path);
   if (ext == "off" || ext == "obj") {
-    RawMesh raw = ext == "obj"                                          ? read_obj(path, max_vertices)
-                  : first_line.find("BINARY") == std::string::npos ? read_off_ascii(path, max_vertices)
-                                                                      : read_off_binary(path, max_vertices);
+    RawMesh raw = ext == "obj" ? read_obj(path, max_vertices)
+                  : first_line.find("BINARY") == std::string::npos
+                      ? read_off_ascii(path, max_vertices)
+                      : read_off_binary(path, max_vertices);
     if (raw.points.empty())
-      throw InputError(path.string(), "no vertices could be read: not a valid ." + ext + " file, or an empty mesh");
+      throw InputError(path.string(), "no vertices could be read: not a valid ." + ext +
+                                          " file, or an empty mesh");
     return raw;
   }
 
@@ -393,16 +454,20 @@ RawMesh read_raw_mesh(const std::filesystem::path& path, long long max_vertices)
   }
   reader_pool().release(readers);
   if (importer.over_limit()) throw InputError(path.string(), over_limit_message(max_vertices));
-  const bool bad_index = std::any_of(raw.triangles.begin(), raw.triangles.end(), [&](const auto& t) {
-    return std::any_of(t.begin(), t.end(), [&](int v) { return v < 0 || v >= static_cast<int>(raw.points.size()); });
-  });
+  const bool bad_index =
+      std::any_of(raw.triangles.begin(), raw.triangles.end(), [&](const auto& t) {
+        return std::any_of(t.begin(), t.end(), [&](int v) {
+          return v < 0 || v >= static_cast<int>(raw.points.size());
+        });
+      });
   if ((!ok || raw.points.empty() || raw.triangles.empty() || bad_index) && ext == "stl") {
     if (auto problem = diagnose_vertex_records(path, ext); !problem.empty())
       throw InputError(path.string(), problem);
   }
   if (!ok) throw InputError(path.string(), "cannot parse the file as ." + ext);
   if (raw.points.empty())
-    throw InputError(path.string(), "no vertices could be read: not a valid ." + ext + " file, or an empty mesh");
+    throw InputError(path.string(),
+                     "no vertices could be read: not a valid ." + ext + " file, or an empty mesh");
   return raw;
 }
 

@@ -207,6 +207,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"fuzz_obj_abort.obj", "bad face corner"},
                       BadFile{"fuzz_ply_header_loop.ply", "not text"},
                       BadFile{"fuzz_ply_huge_index.ply", "out of range"},
+                      BadFile{"fuzz_ply_negative_list.ply", "list length"},
                       BadFile{"nan.obj", "non-finite"}, BadFile{"inf.off", "non-finite"},
                       BadFile{"index_out_of_range.obj", "index_out_of_range"},
                       BadFile{"negative_index.off", "index_out_of_range"},
