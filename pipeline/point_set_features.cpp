@@ -100,7 +100,7 @@ void use_point_cloud_distances(ShapeFeatures& source, const PointCloudOptions& c
     for (int y = 0; y < m; ++y)
       source.base.geodesics(x, y) =
           0.5 * (source.base_distances(b[x], y) + source.base_distances(b[y], x));
-  if (source.base_pair_angles.size() > 0) compute_base_pair_angles(source);
+  compute_base_pair_angles(source);  // of the new distances
 }
 
 }  // namespace bsc

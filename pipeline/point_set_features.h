@@ -40,7 +40,8 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
 // sqrt_area) with the point-cloud operators and heat method on its vertices, so that a mesh
 // source and a point-set target are embedded with one discretisation: the mesh and
 // point-cloud heat methods are both within ~1 % of the exact geodesics, but their errors
-// differ in pattern, and the embedding compares them directly.
+// differ in pattern, and the embedding compares them directly. The base-pair angles
+// (ShapeFeatures::base_pair_angles) are rebuilt from the new distances.
 void use_point_cloud_distances(ShapeFeatures& source, const PointCloudOptions& cloud_options = {});
 
 }  // namespace bsc

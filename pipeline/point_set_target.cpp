@@ -49,8 +49,7 @@ ShapeFeatures source_features_for_point_sets(const ShapeFeatures& source,
     f.base_summary = f.sihks.col(0);
     find_base_points(f, options);
   }
-  use_point_cloud_distances(f);
-  compute_base_pair_angles(f);
+  use_point_cloud_distances(f);  // and the base-pair angles from them
   return f;
 }
 
