@@ -10,14 +10,6 @@
 namespace bsc {
 namespace {
 
-// A token of the file, quoted for a message: printable and short.
-std::string printable(std::string_view token) {
-  std::string out;
-  for (char c : token.substr(0, 24)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  if (token.size() > 24) out += "...";
-  return out;
-}
-
 std::string count_text(long long n) { return std::to_string(n); }
 
 bool parse_count(std::string_view token, long long& value) {
@@ -59,7 +51,8 @@ struct Refusal {
   }
 };
 
-void check_limits(const Refusal& refuse, long long vertices, long long faces, long long max_vertices) {
+void check_limits(const Refusal& refuse, long long vertices, long long faces,
+                  long long max_vertices) {
   if (vertices > max_vertices)
     refuse("its header declares " + count_text(vertices) + " vertices, more than the limit of " +
            count_text(max_vertices));
@@ -69,16 +62,18 @@ void check_limits(const Refusal& refuse, long long vertices, long long faces, lo
 }
 
 // "[ST][C][N][4][n]OFF [BINARY]", then (nOFF) the dimension, then vertex, face, edge counts.
-void check_off(const Refusal& refuse, std::string_view head, std::uint64_t size, long long max_vertices) {
+void check_off(const Refusal& refuse, std::string_view head, std::uint64_t size,
+               long long max_vertices) {
   Cursor c{head};
   const std::string_view magic = c.token();
-  const bool is_off = magic.size() >= 3 && magic.substr(magic.size() - 3) == "OFF" &&
-                      magic.substr(0, magic.size() - 3).find_first_not_of("STCN4n") == std::string_view::npos;
-  if (!is_off)
-    refuse("the header does not start with OFF (found '" + printable(magic) + "')");
+  const bool is_off =
+      magic.size() >= 3 && magic.substr(magic.size() - 3) == "OFF" &&
+      magic.substr(0, magic.size() - 3).find_first_not_of("STCN4n") == std::string_view::npos;
+  if (!is_off) refuse("the header does not start with OFF (found " + quoted_token(magic) + ")");
   const bool has_dimension = magic.find('n') != std::string_view::npos;
   const auto eol = head.find('\n', c.pos);
-  const std::string_view rest_of_line = head.substr(c.pos, eol == std::string_view::npos ? head.size() - c.pos : eol - c.pos);
+  const std::string_view rest_of_line =
+      head.substr(c.pos, eol == std::string_view::npos ? head.size() - c.pos : eol - c.pos);
   const bool binary = rest_of_line.find("BINARY") != std::string_view::npos;
 
   long long counts[3] = {0, 0, 0};
@@ -90,14 +85,17 @@ void check_off(const Refusal& refuse, std::string_view head, std::uint64_t size,
     long long little[4], big[4];
     for (int k = 0; k < fields; ++k) {
       const auto* b = reinterpret_cast<const unsigned char*>(head.data() + pos + 4 * k);
-      little[k] = static_cast<std::int32_t>(b[0] | b[1] << 8 | b[2] << 16 | static_cast<std::uint32_t>(b[3]) << 24);
-      big[k] = static_cast<std::int32_t>(b[3] | b[2] << 8 | b[1] << 16 | static_cast<std::uint32_t>(b[0]) << 24);
+      little[k] = static_cast<std::int32_t>(b[0] | b[1] << 8 | b[2] << 16 |
+                                            static_cast<std::uint32_t>(b[3]) << 24);
+      big[k] = static_cast<std::int32_t>(b[3] | b[2] << 8 | b[1] << 16 |
+                                         static_cast<std::uint32_t>(b[0]) << 24);
     }
     const int first = has_dimension ? 1 : 0;
     const std::uint64_t body = size - std::min<std::uint64_t>(size, pos + 4 * fields);
     auto fits = [&](const long long* v) {
       return v[first] >= 0 && v[first + 1] >= 0 && v[first + 2] >= 0 &&
-             static_cast<long double>(v[first]) * 12 + static_cast<long double>(v[first + 1]) * 4 <= body;
+             static_cast<long double>(v[first]) * 12 + static_cast<long double>(v[first + 1]) * 4 <=
+                 body;
     };
     const long long* chosen = fits(little) ? little : fits(big) ? big : nullptr;
     if (!chosen)
@@ -115,13 +113,15 @@ void check_off(const Refusal& refuse, std::string_view head, std::uint64_t size,
       const std::string_view token = c.token();
       if (!parse_count(token, counts[k]))
         refuse(std::string("the header needs vertex, face and edge counts; the ") + names[k] +
-               " count is '" + printable(token) + "'");
+               " count is " + quoted_token(token));
     }
     // Each vertex line holds at least "0 0 0" and a separator, each face line a count.
     const std::uint64_t body = size - std::min<std::uint64_t>(size, c.pos);
-    if (static_cast<long double>(counts[0]) * 6 + static_cast<long double>(counts[1]) * 2 > body + 1)
-      refuse("its header declares " + count_text(counts[0]) + " vertices and " + count_text(counts[1]) +
-             " faces, more than its " + std::to_string(size) + " bytes can hold (truncated or corrupt)");
+    if (static_cast<long double>(counts[0]) * 6 + static_cast<long double>(counts[1]) * 2 >
+        body + 1)
+      refuse("its header declares " + count_text(counts[0]) + " vertices and " +
+             count_text(counts[1]) + " faces, more than its " + std::to_string(size) +
+             " bytes can hold (truncated or corrupt)");
   }
   check_limits(refuse, counts[0], counts[1], max_vertices);
 }
@@ -129,9 +129,9 @@ void check_off(const Refusal& refuse, std::string_view head, std::uint64_t size,
 // Bytes of a PLY scalar type; 0 when unknown.
 int ply_type_size(std::string_view type) {
   static const std::pair<const char*, int> types[] = {
-      {"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},   {"short", 2},   {"ushort", 2},
-      {"int16", 2},  {"uint16", 2}, {"int", 4},     {"uint", 4},    {"int32", 4},   {"uint32", 4},
-      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (const auto& [name, bytes] : types)
     if (type == name) return bytes;
   return 0;
@@ -153,7 +153,8 @@ std::vector<std::string_view> split_words(std::string_view line) {
   return words;
 }
 
-void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size, long long max_vertices) {
+void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
+               long long max_vertices) {
   struct Element {
     std::string name;
     long long count = 0;
@@ -192,7 +193,7 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
     if (key == "format") {
       if (words.size() < 2 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
                                words[1] != "binary_big_endian"))
-        refuse(where + "unknown format '" + printable(words.size() > 1 ? words[1] : "") + "'");
+        refuse(where + "unknown format " + quoted_token(words.size() > 1 ? words[1] : ""));
       if (words.size() != 3 || words[2] != "1.0") refuse(where + "the format version must be 1.0");
       format = std::string(words[1]);
     } else if (key == "element") {
@@ -211,14 +212,14 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
         e.min_binary_bytes += count_bytes;
       } else if (words.size() == 3) {
         const int bytes = ply_type_size(words[1]);
-        if (bytes == 0) refuse(where + "unknown property type '" + printable(words[1]) + "'");
+        if (bytes == 0) refuse(where + "unknown property type " + quoted_token(words[1]));
         e.min_binary_bytes += bytes;
       } else {
         refuse(where + "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
       }
       ++e.properties;
     } else {
-      refuse(where + "unknown keyword '" + printable(key) + "'");
+      refuse(where + "unknown keyword " + quoted_token(key));
     }
   }
   if (!ended) {
@@ -230,7 +231,8 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
   long double needed = 0;
   for (const auto& e : elements) {
     // ASCII: every value takes at least one character and a separator.
-    needed += static_cast<long double>(e.count) * (format == "ascii" ? 2 * e.properties : e.min_binary_bytes);
+    needed += static_cast<long double>(e.count) *
+              (format == "ascii" ? 2 * e.properties : e.min_binary_bytes);
   }
   if (format == "ascii" && needed > 0) needed -= 1;  // the last value needs no separator
   if (needed > body) {
@@ -250,14 +252,17 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
 
 // Binary STL when the size is exactly 84 + 50 x (the count at byte 80); otherwise ASCII,
 // which starts with "solid" (OpenMesh decides the same way).
-void check_stl(const Refusal& refuse, std::string_view head, std::uint64_t size, long long max_vertices) {
+void check_stl(const Refusal& refuse, std::string_view head, std::uint64_t size,
+               long long max_vertices) {
   long long triangles = -1;
   if (size >= 84 && head.size() >= 84) {
     const auto* b = reinterpret_cast<const unsigned char*>(head.data() + 80);
-    triangles = static_cast<long long>(b[0] | b[1] << 8 | b[2] << 16 | static_cast<std::uint32_t>(b[3]) << 24);
+    triangles = static_cast<long long>(b[0] | b[1] << 8 | b[2] << 16 |
+                                       static_cast<std::uint32_t>(b[3]) << 24);
     if (84 + 50 * static_cast<std::uint64_t>(triangles) == size) {
       if (triangles > kFacesPerVertexLimit * max_vertices)
-        refuse("its header declares " + count_text(triangles) + " triangles, more than the limit of " +
+        refuse("its header declares " + count_text(triangles) +
+               " triangles, more than the limit of " +
                count_text(kFacesPerVertexLimit * max_vertices));
       return;
     }
@@ -268,9 +273,11 @@ void check_stl(const Refusal& refuse, std::string_view head, std::uint64_t size,
   for (char& ch : first) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (first == "solid") return;
   if (triangles < 0)
-    refuse("too short for a binary STL (" + std::to_string(size) + " bytes) and not an ASCII one (no 'solid')");
+    refuse("too short for a binary STL (" + std::to_string(size) +
+           " bytes) and not an ASCII one (no 'solid')");
   refuse("not ASCII (no 'solid') and not binary: its header declares " + count_text(triangles) +
-         " triangles, which take " + std::to_string(84 + 50 * static_cast<std::uint64_t>(triangles)) +
+         " triangles, which take " +
+         std::to_string(84 + 50 * static_cast<std::uint64_t>(triangles)) +
          " bytes, but the file has " + std::to_string(size) + " (truncated or corrupt)");
 }
 

@@ -176,13 +176,6 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
-// A token of the file for a message: printable and short (junk files hold any bytes).
-std::string printable_token(const std::string& token) {
-  std::string out = "'";
-  for (char c : token.substr(0, 24)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  return out + (token.size() > 24 ? "...'" : "'");
-}
-
 std::string over_limit_message(long long max_vertices) {
   return "holds more than " + std::to_string(max_vertices) + " vertices or " +
          std::to_string(kFacesPerVertexLimit * max_vertices) +
@@ -259,7 +252,7 @@ RawMesh read_xyz(const std::filesystem::path& path, long long max_vertices) {
       value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0') {
         throw InputError(path.string(), "line " + std::to_string(line_number) + ": " +
-                                            printable_token(token) + " is not a number");
+                                            quoted_token(token) + " is not a number");
       }
     }
     if (static_cast<long long>(raw.points.size()) >= max_vertices)
@@ -285,11 +278,11 @@ std::string diagnose_vertex_records(const std::filesystem::path& path, const std
       char* end = nullptr;
       const double value = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0')
-        return "line " + std::to_string(line_number) + ": " + printable_token(token) +
+        return "line " + std::to_string(line_number) + ": " + quoted_token(token) +
                " is not a number";
       if (!std::isfinite(value))
         return "line " + std::to_string(line_number) + ": non-finite coordinate " +
-               printable_token(token) + " (NaN or Inf)";
+               quoted_token(token) + " (NaN or Inf)";
     }
     return {};
   };

@@ -12,12 +12,6 @@
 namespace bsc {
 namespace {
 
-std::string printable(std::string_view token) {
-  std::string out = "'";
-  for (char c : token.substr(0, 24)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  return out + (token.size() > 24 ? "...'" : "'");
-}
-
 std::vector<std::string_view> words(std::string_view line) {
   std::vector<std::string_view> out;
   std::size_t pos = 0;
@@ -58,7 +52,8 @@ RawMesh read_obj(const std::filesystem::path& path, long long max_vertices) {
     auto fail = [&](const std::string& why) -> void {
       throw InputError(path.string(), "line " + std::to_string(record_line) + ": " + why);
     };
-    if (const auto hash = record.find('#'); hash != std::string_view::npos) record = record.substr(0, hash);
+    if (const auto hash = record.find('#'); hash != std::string_view::npos)
+      record = record.substr(0, hash);
     const auto w = words(record);
     if (!w.empty() && w[0] == "v") {
       if (w.size() < 4) fail("a vertex needs three coordinates");
@@ -67,11 +62,13 @@ RawMesh read_obj(const std::filesystem::path& path, long long max_vertices) {
         const std::string token(w[k + 1]);
         char* end = nullptr;
         xyz[k] = std::strtod(token.c_str(), &end);
-        if (end == token.c_str() || *end != '\0') fail(printable(token) + " is not a number");
-        if (!std::isfinite(xyz[k])) fail("non-finite coordinate " + printable(token) + " (NaN or Inf)");
+        if (end == token.c_str() || *end != '\0') fail(quoted_token(token) + " is not a number");
+        if (!std::isfinite(xyz[k]))
+          fail("non-finite coordinate " + quoted_token(token) + " (NaN or Inf)");
       }
       if (static_cast<long long>(raw.points.size()) >= max_vertices)
-        fail("more than " + std::to_string(max_vertices) + " vertices, the limit (see --max-vertices)");
+        fail("more than " + std::to_string(max_vertices) +
+             " vertices, the limit (see --max-vertices)");
       raw.points.emplace_back(xyz[0], xyz[1], xyz[2]);
     } else if (!w.empty() && w[0] == "f") {
       corners.clear();
@@ -81,9 +78,11 @@ RawMesh read_obj(const std::filesystem::path& path, long long max_vertices) {
         const auto [ptr, ec] = std::from_chars(corner.data(), corner.data() + corner.size(), index);
         if (corner.empty() || ec != std::errc() || ptr != corner.data() + corner.size() ||
             index < -2'000'000'000LL || index > 2'000'000'000LL)
-          fail("bad face corner " + printable(w[k]));
+          fail("bad face corner " + quoted_token(w[k]));
         // 1-based; negative counts back from the last vertex read so far; 0 is invalid (-1).
-        const long long zero_based = index > 0 ? index - 1 : index < 0 ? static_cast<long long>(raw.points.size()) + index : -1;
+        const long long zero_based = index > 0   ? index - 1
+                                     : index < 0 ? static_cast<long long>(raw.points.size()) + index
+                                                 : -1;
         corners.push_back(static_cast<int>(std::clamp<long long>(zero_based, -1, 2'000'000'000LL)));
       }
       if (corners.size() < 3) {
@@ -91,7 +90,8 @@ RawMesh read_obj(const std::filesystem::path& path, long long max_vertices) {
       } else {
         if (corners.size() > 3) ++raw.polygons_triangulated;
         if (static_cast<long long>(raw.triangles.size() + corners.size() - 2) > max_triangles)
-          fail("more than " + std::to_string(max_triangles) + " faces, the limit (see --max-vertices)");
+          fail("more than " + std::to_string(max_triangles) +
+               " faces, the limit (see --max-vertices)");
         for (std::size_t k = 1; k + 1 < corners.size(); ++k)
           raw.triangles.push_back({corners[0], corners[k], corners[k + 1]});
       }

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <csignal>
 #include <cstdio>
 
@@ -24,6 +25,13 @@ void on_interrupt(int) {
 
 }  // namespace
 
+void append_number(std::string& out, double value) {
+  char buffer[32];
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
+  out.append(buffer, result.ptr);
+}
+
 CancelToken& interrupt_token() {
   static CancelToken token;
   return token;
@@ -41,7 +49,8 @@ void add_max_vertices_option(CLI::App* command, long long& value) {
   command
       ->add_option("--max-vertices", value,
                    "Refuse meshes with more vertices than this (memory bound; default " +
-                       std::to_string(kDefaultMaxVertices) + ", at most " + std::to_string(kMaxFileVertices) + ")")
+                       std::to_string(kDefaultMaxVertices) + ", at most " +
+                       std::to_string(kMaxFileVertices) + ")")
       ->check(CLI::Range(1LL, kMaxFileVertices));
 }
 
@@ -53,10 +62,12 @@ ProgressLine::~ProgressLine() { finish(); }
 void ProgressLine::update(const StageProgress& p) {
   if (!enabled_) return;
   std::lock_guard lock(mutex_);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const int percent = p.total > 0 ? 100 * p.done / p.total : 0;
   if (tty_) {
-    std::fprintf(stderr, "\r\033[K%s %d/%d (%d%%) %.1fs", p.stage.c_str(), p.done, p.total, percent, seconds);
+    std::fprintf(stderr, "\r\033[K%s %d/%d (%d%%) %.1fs", p.stage.c_str(), p.done, p.total, percent,
+                 seconds);
     std::fflush(stderr);
     dirty_ = true;
     return;
@@ -65,7 +76,8 @@ void ProgressLine::update(const StageProgress& p) {
   if (p.stage == last_stage_ && decile == last_decile_ && p.done != p.total) return;
   last_stage_ = p.stage;
   last_decile_ = decile;
-  std::fprintf(stderr, "%s %d/%d (%d%%) %.1fs\n", p.stage.c_str(), p.done, p.total, percent, seconds);
+  std::fprintf(stderr, "%s %d/%d (%d%%) %.1fs\n", p.stage.c_str(), p.done, p.total, percent,
+               seconds);
 }
 
 void ProgressLine::finish() {

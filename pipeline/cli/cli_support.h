@@ -20,12 +20,15 @@ CancelToken& interrupt_token();
 void install_interrupt_handlers();
 
 // The vertex limit of the heavy stages (skeleton, correspondence, rig): their memory grows
-// with the vertex count (`bsc skeleton` peaks at about 2.8 kB per vertex: 444 MB at 160k), so larger meshes are refused
-// on load with a message instead of running the machine out of memory. `--max-vertices N`
-// raises it up to the loaders' hard limit (kMaxFileVertices).
+// with the vertex count (`bsc skeleton` peaks at about 2.8 kB per vertex: 444 MB at 160k), so
+// larger meshes are refused on load with a message instead of running the machine out of memory.
+// `--max-vertices N` raises it up to the loaders' hard limit (kMaxFileVertices).
 constexpr long long kDefaultMaxVertices = 500'000;
 // Adds --max-vertices to `command`, stored into `value` (which should start at the default).
 void add_max_vertices_option(CLI::App* command, long long& value);
+
+// Appends `value` to `out` with 9 significant digits (the text outputs' number format).
+void append_number(std::string& out, double value);
 
 // One progress line on stderr: rewritten in place on a terminal, a line per ~10 % step
 // otherwise (so logs stay short). Thread-safe.

@@ -1,12 +1,12 @@
 // bsc points FILE [--as-points] [--out-rings FILE] [--out-mesh FILE.obj] [--out-normals FILE]
 //             [--sihks FILE]: a point-set target as the method sees it: PCA normals, one-rings
 // (paper 4.2), the mesh the rings agree on, and the SIHKS of the point-cloud Laplacian.
-#include <charconv>
 #include <iomanip>
 #include <iostream>
 #include <numeric>
 
 #include "atomic_file.h"
+#include "cli_support.h"
 #include "commands.h"
 #include "errors.h"
 #include "mesh_io.h"
@@ -19,13 +19,6 @@
 
 namespace bsc::cli {
 namespace {
-
-void append_number(std::string& out, double value) {
-  char buffer[32];
-  const auto result =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
-  out.append(buffer, result.ptr);
-}
 
 // The file's vertices as a point set; a file with faces needs --as-points.
 Vertices load_points(const std::string& file, bool as_points) {

@@ -1,11 +1,11 @@
 // bsc sihks MESH --out FILE: the scale-invariant heat kernel signature of every vertex.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <limits>
 
 #include "atomic_file.h"
+#include "cli_support.h"
 #include "commands.h"
 #include "errors.h"
 #include "sihks.h"
@@ -14,13 +14,6 @@
 
 namespace bsc::cli {
 namespace {
-
-void append_number(std::string& out, double value) {
-  char buffer[32];
-  const auto result =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
-  out.append(buffer, result.ptr);
-}
 
 void add_sihks_command(CLI::App& app, CommandRun& run) {
   auto* cmd = app.add_subcommand(

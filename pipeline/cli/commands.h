@@ -19,5 +19,6 @@ void add_registered_commands(CLI::App& app, CommandRun& run);
 
 #define BSC_CONCAT_INNER(a, b) a##b
 #define BSC_CONCAT(a, b) BSC_CONCAT_INNER(a, b)
-#define BSC_REGISTER_COMMAND(order, adder) \
-  static const int BSC_CONCAT(bsc_command_registered_, __LINE__) = ::bsc::cli::register_command(order, adder)
+#define BSC_REGISTER_COMMAND(order, adder)                            \
+  static const int BSC_CONCAT(bsc_command_registered_, __COUNTER__) = \
+      ::bsc::cli::register_command(order, adder)
