@@ -9,6 +9,7 @@ target_link_libraries(bsc_pipeline
   PRIVATE nanoflann::nanoflann bsc_flow
   PRIVATE OpenMeshCore OpenMeshTools bsc_cholmod Spectra::Spectra TinyGLTF::TinyGLTF)
 target_compile_definitions(bsc_pipeline PUBLIC BSC_VERSION="${PROJECT_VERSION}")
+bsc_unity_build(bsc_pipeline)
 # Eigen and the standard headers nearly every file includes, parsed once per build: about a
 # third of each file's compile time (CI builds the library three times).
 if(BSC_PRECOMPILE_HEADERS)

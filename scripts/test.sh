@@ -41,11 +41,10 @@ if [[ "${BSC_TEST_SANITIZERS:-1}" != 0 ]]; then
     ctest --preset debug-asan -j "$jobs" -LE slow -E "$asan_exclude" --timeout 1500
   end_phase "asan+ubsan tests"
 
-  # Only the threaded tests (and what they need) under ThreadSanitizer.
-  thread_tests=()
-  for f in tests/test_*threads*.cpp; do thread_tests+=("$(basename "$f" .cpp)"); done
+  # Only the threaded tests (tests/test_*threads*.cpp, grouped in these two executables by
+  # tests/CMakeLists.txt) and what they need, under ThreadSanitizer.
   cmake --preset tsan >/dev/null
-  cmake --build --preset tsan -j "$jobs" --target "${thread_tests[@]}"
+  cmake --build --preset tsan -j "$jobs" --target test_threads test_viewer_threads
   end_phase "tsan build"
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1" ctest --preset tsan -j "$jobs" --timeout 1500
   end_phase "tsan tests"

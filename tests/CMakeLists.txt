@@ -3,6 +3,7 @@ include(GoogleTest)
 # Generated shapes and paths shared by every test.
 file(GLOB BSC_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(bsc_test_support STATIC ${BSC_TEST_SUPPORT_SOURCES})
+bsc_unity_build(bsc_test_support)
 target_include_directories(bsc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(bsc_test_support PUBLIC bsc_pipeline GTest::gtest)
 target_compile_definitions(bsc_test_support PUBLIC
@@ -21,61 +22,123 @@ endif()
 # .glb in this directory (or in the BSC_GLTF_CHECK_DIR environment variable of `ctest`).
 set(BSC_GLTF_CHECK_DIR "" CACHE PATH "Directory of .glb files for the glTF client checks (optional)")
 
-# One executable per test_*.cpp. Files named test_*threads*.cpp carry the label
-# "threads" (the ThreadSanitizer job runs those); test_*viewer*/engine* need the engine;
-# the label "slow" marks those the sanitizer pass leaves out (see below).
+# The test_*.cpp files, grouped into a few executables (each a unity build: the test files
+# share most of what they instantiate, so a group builds several times faster than one
+# executable per file). Test names stay as they are; the groups only carry what their files
+# need:
+#   test_unit            everything else
+#   test_threads         test_*threads*.cpp (label "threads": the ThreadSanitizer job runs those)
+#   test_engine          test_engine_*.cpp (the OpenGL engine)
+#   test_viewer          test_viewer_*.cpp (the viewer's library and the bsc-viewer executable)
+#   test_viewer_threads  both of the last two
+#   test_slow            label "slow": too slow under the sanitizers for CI (scripts/test.sh
+#                        runs them in the release pass only; sanitizer builds leave them out):
+#                        repeated full runs of the job (faults), many shapes through every
+#                        stage, the viewer started once per bad file, the rig job on point
+#                        sets and on meshes
+#   test_gltf_clients    real-client checks of exported glTF (label "gltf-clients")
 file(GLOB BSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+set(BSC_TEST_GROUPS test_unit test_threads test_engine test_viewer test_viewer_threads test_slow test_gltf_clients)
+foreach(group ${BSC_TEST_GROUPS})
+  set(${group}_sources "")
+  set(${group}_engine OFF)
+  set(${group}_viewer OFF)
+endforeach()
 foreach(source ${BSC_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
-  if(NOT BSC_BUILD_VIEWER AND (name MATCHES "engine" OR name MATCHES "viewer"))
+  set(gl OFF)
+  if(name MATCHES "engine" OR name MATCHES "viewer")
+    set(gl ON)
+  endif()
+  if(gl AND NOT BSC_BUILD_VIEWER)
     continue()
   endif()
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE bsc_test_support GTest::gtest_main)
-  if(BSC_PRECOMPILE_HEADERS)
-    target_precompile_headers(${name} REUSE_FROM bsc_test_support)
+  if(name MATCHES "faults" OR name STREQUAL "test_bad_input_shapes" OR name STREQUAL "test_bad_input_viewer"
+     OR name STREQUAL "test_point_set_rig")
+    set(group test_slow)
+  elseif(name STREQUAL "test_gltf_clients")
+    set(group test_gltf_clients)
+  elseif(name MATCHES "threads")
+    set(group test_threads)
+    if(name MATCHES "viewer")
+      set(group test_viewer_threads)
+    endif()
+  elseif(name MATCHES "engine")
+    set(group test_engine)
+  elseif(name MATCHES "viewer")
+    set(group test_viewer)
+  else()
+    set(group test_unit)
   endif()
+  list(APPEND ${group}_sources ${source})
   if(name MATCHES "engine")
-    target_link_libraries(${name} PRIVATE bsc_engine)
+    set(${group}_engine ON)
   endif()
   if(name MATCHES "viewer")
-    # The viewer's library (worker, scene data, scripts) and the built executable.
-    target_link_libraries(${name} PRIVATE bsc_viewer)
-    target_compile_definitions(${name} PRIVATE BSC_VIEWER_PATH="$<TARGET_FILE:bsc-viewer>")
-    add_dependencies(${name} bsc-viewer)
+    set(${group}_viewer ON)
   endif()
-  add_dependencies(${name} bsc)
+endforeach()
+if(BSC_SANITIZE)
+  set(test_slow_sources "")
+endif()
+
+foreach(group ${BSC_TEST_GROUPS})
+  set(sources ${${group}_sources})
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(${group} ${sources})
+  bsc_unity_build(${group})
+  target_link_libraries(${group} PRIVATE bsc_test_support GTest::gtest_main)
+  if(BSC_PRECOMPILE_HEADERS)
+    target_precompile_headers(${group} REUSE_FROM bsc_test_support)
+  endif()
+  set(text "")
+  foreach(source ${sources})
+    file(READ ${source} source_text)
+    string(APPEND text "${source_text}")
+  endforeach()
+  if(${group}_engine)
+    target_link_libraries(${group} PRIVATE bsc_engine)
+  endif()
+  if(${group}_viewer)
+    # The viewer's library (worker, scene data, scripts) and the built executable.
+    target_link_libraries(${group} PRIVATE bsc_viewer)
+    target_compile_definitions(${group} PRIVATE BSC_VIEWER_PATH="$<TARGET_FILE:bsc-viewer>")
+    add_dependencies(${group} bsc-viewer)
+  endif()
+  # Groups that run the command line (run_bsc or BSC_CLI_PATH) need it built; the others do
+  # not wait for it (the ThreadSanitizer build then compiles no command-line code).
+  if(text MATCHES "run_bsc\\(|BSC_CLI_PATH")
+    add_dependencies(${group} bsc)
+  endif()
   set(properties LABELS unit)
   # Mesa (llvmpipe, EGL, OSMesa) keeps allocations LeakSanitizer reports: no leak check for
   # the tests that open an OpenGL context (directly or through bsc-viewer).
-  if(BSC_SANITIZE MATCHES "address" AND (name MATCHES "engine" OR name MATCHES "viewer"))
+  if(BSC_SANITIZE MATCHES "address" AND (${group}_engine OR ${group}_viewer))
     list(APPEND properties ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
-  if(name STREQUAL "test_gltf_clients" AND BSC_GLTF_CHECK_DIR)
+  if(group STREQUAL "test_gltf_clients" AND BSC_GLTF_CHECK_DIR)
     list(APPEND properties ENVIRONMENT "BSC_GLTF_CHECK_DIR=${BSC_GLTF_CHECK_DIR}")
   endif()
-  gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${group} PROPERTIES ${properties} DISCOVERY_TIMEOUT 60)
   # More than one label cannot pass through gtest_discover_tests' PROPERTIES (the list is
   # split into separate arguments: only "unit" would stick), so extra labels are set by a
-  # script ctest runs after the discovered tests are defined (${name}_TESTS lists them).
+  # script ctest runs after the discovered tests are defined (${group}_TESTS lists them).
   set(labels unit)
-  if(name MATCHES "threads")
+  if(group MATCHES "threads")
     list(APPEND labels threads)
   endif()
-  if(name STREQUAL "test_gltf_clients")
+  if(group STREQUAL "test_gltf_clients")
     list(APPEND labels gltf-clients)
   endif()
-  # "slow": too slow under the sanitizers for CI (scripts/test.sh runs them in the release
-  # pass only): repeated full runs of the job (faults), many shapes through every stage,
-  # the viewer started once per bad file, the rig job on point sets and on meshes.
-  if(name MATCHES "faults" OR name STREQUAL "test_bad_input_shapes" OR name STREQUAL "test_bad_input_viewer"
-     OR name STREQUAL "test_point_set_rig")
+  if(group STREQUAL "test_slow")
     list(APPEND labels slow)
   endif()
   if(NOT labels STREQUAL "unit")
-    set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${group}_labels.cmake")
     file(WRITE "${label_script}"
-      "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+      "if(${group}_TESTS)\n  set_tests_properties(\${${group}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_script}")
   endif()
 endforeach()

@@ -14,6 +14,7 @@ set_source_files_properties(${BSC_IMGUI_OPENGL3} PROPERTIES
   INCLUDE_DIRECTORIES /usr/include/imgui/backends)
 
 add_library(bsc_viewer STATIC ${BSC_VIEWER_SOURCES} ${BSC_IMGUI_OPENGL3})
+bsc_unity_build(bsc_viewer)
 target_include_directories(bsc_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsc_viewer
   PUBLIC bsc_engine bsc_pipeline glm::glm PkgConfig::IMGUI glfw CLI11::CLI11)
