@@ -23,6 +23,12 @@ option(BSC_UNITY_BUILD "Compile each library's sources several per translation u
 function(bsc_unity_build target)
   if(BSC_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    # GCC warns when a class of a file holds a type from that file's anonymous namespace
+    # and the file is not the translation unit's main file, which in a unity build it
+    # never is: a warning about the build's layout, not the code.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    endif()
   endif()
 endfunction()
 set(BSC_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
