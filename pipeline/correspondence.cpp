@@ -303,7 +303,6 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   struct Candidate {
     std::vector<int> s_cols, t_cols;
     std::vector<std::pair<int, int>> pairs;
-    Eigen::MatrixXd Os;  // source orientation features (reused by the embedding)
     std::shared_ptr<TargetSide> side;
     HypothesisTest test;
   };
@@ -327,8 +326,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       c.side = side;
     }
     const Eigen::MatrixXd Ds = columns(source.base_distances, c.s_cols);
-    c.Os = orientation_features(source_angles, c.s_cols, c.pairs, ns);
-    c.test = test_hypothesis(Ds, c.side->Dt, *c.side->distance_tree, c.Os, c.side->Ot, rows);
+    const Eigen::MatrixXd Os = orientation_features(source_angles, c.s_cols, c.pairs, ns);
+    c.test = test_hypothesis(Ds, c.side->Dt, *c.side->distance_tree, Os, c.side->Ot, rows);
     if (std::getenv("BSC_DEBUG_HYPOTHESES")) {
       std::fprintf(stderr, "hypothesis:");
       for (size_t k = 0; k < c.s_cols.size(); ++k)
@@ -338,17 +337,6 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
                    c.test.residual);
     }
     candidates.push_back(std::move(c));
-    // Only shortlisted hypotheses need their features again: keep those of the best
-    // `shortlist` so far (the features are n x pairs per shape and hypotheses can be many).
-    std::vector<int> holders;
-    for (size_t k = 0; k < candidates.size(); ++k)
-      if (candidates[k].Os.size() > 0) holders.push_back(static_cast<int>(k));
-    if (static_cast<int>(holders.size()) > std::max(1, options.shortlist)) {
-      const int worst = *std::max_element(holders.begin(), holders.end(), [&](int a, int b) {
-        return candidates[a].test.residual < candidates[b].test.residual;
-      });
-      candidates[worst].Os = Eigen::MatrixXd();
-    }
     check(cancel);
   }
   // The shortlist: hypotheses that fit the distances about as well as the best one. The
@@ -371,12 +359,12 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   int chosen = shortlist[0];
   double chosen_cost = 0, rival_cost = 0;
   // A hypothesis's embedding of both shapes: distances to its base points plus orientation
-  // features.
+  // features. The source's features are looked up again from its base-pair angle table
+  // (cheap), so no hypothesis keeps them.
   auto source_embedding = [&](const Candidate& h) {
-    return concat(
-        columns(source.base_distances, h.s_cols),
-        h.Os.size() > 0 ? h.Os : orientation_features(source_angles, h.s_cols, h.pairs, ns),
-        options.orientation_weight);
+    return concat(columns(source.base_distances, h.s_cols),
+                  orientation_features(source_angles, h.s_cols, h.pairs, ns),
+                  options.orientation_weight);
   };
   auto target_embedding = [&](const Candidate& h) {
     return concat(h.side->Dt, h.side->Ot, options.orientation_weight);
