@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <string_view>
 
 #include "atomic_file.h"
 #include "errors.h"
@@ -347,15 +348,21 @@ static void check_ply_ascii_body(const std::filesystem::path& path) {
       }
     }
   }
-  std::vector<std::string> tokens;
-  const char* p = text.data() + end + 10;
+  // The body's tokens, one after the other (views into `text`; empty at the end).
+  const char* const body = text.data() + end + 10;
   const char* const last = text.data() + text.size();
-  while (p < last) {
+  auto next_token = [last](const char*& p) {
     while (p < last && std::isspace(static_cast<unsigned char>(*p))) ++p;
     const char* start = p;
     while (p < last && !std::isspace(static_cast<unsigned char>(*p))) ++p;
-    if (start == p) break;
-    const std::string token(start, p);
+    return std::string_view(start, static_cast<size_t>(p - start));
+  };
+  long long total = 0;
+  for (const char* p = body;;) {
+    const std::string_view view = next_token(p);
+    if (view.empty()) break;
+    ++total;
+    const std::string token(view);
     char* parsed = nullptr;
     errno = 0;
     const bool integer = token.find_first_not_of("+-0123456789") == std::string::npos;
@@ -370,25 +377,27 @@ static void check_ply_ascii_body(const std::filesystem::path& path) {
         throw InputError(path.string(),
                          "not a valid .ply file: '" + token.substr(0, 24) + "' is not a number");
     }
-    tokens.push_back(token);
   }
   // Every list's count must be a count of the values that follow: OpenMesh's reader trusts
-  // it (a count of -1 made it grow one face's index list until memory ran out).
-  size_t next = 0;
+  // it (a count of -1 made it grow one face's index list until memory ran out). A second
+  // walk over the tokens, which are all numbers by now.
+  long long used = 0;
+  const char* p = body;
   for (const Element& e : elements)
-    for (long long r = 0; r < e.count && next < tokens.size(); ++r)
+    for (long long r = 0; r < e.count && used < total; ++r)
       for (bool list : e.lists) {
-        if (next >= tokens.size()) break;
-        const std::string& token = tokens[next++];
+        if (used >= total) break;
+        const std::string token(next_token(p));
+        ++used;
         if (!list) continue;
         char* parsed = nullptr;
         const long long n = std::strtoll(token.c_str(), &parsed, 10);
-        if (parsed != token.c_str() + token.size() || n < 0 ||
-            n > static_cast<long long>(tokens.size() - next))
+        if (parsed != token.c_str() + token.size() || n < 0 || n > total - used)
           throw InputError(path.string(), "not a valid .ply file: the list length '" +
                                               token.substr(0, 24) +
                                               "' is not a count of the values that follow");
-        next += static_cast<size_t>(n);
+        for (long long k = 0; k < n; ++k) next_token(p);
+        used += n;
       }
 }
 
