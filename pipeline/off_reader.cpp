@@ -17,7 +17,8 @@ namespace {
 // Lines of the file without comments, each split into whitespace-separated tokens on demand.
 class OffLines {
  public:
-  OffLines(const std::filesystem::path& path, std::string text) : path_(path.string()), text_(std::move(text)) {}
+  OffLines(const std::filesystem::path& path, std::string text)
+      : path_(path.string()), text_(std::move(text)) {}
 
   // The next line holding a token (comments and blank lines skipped); false at the end.
   bool next() {
@@ -27,7 +28,8 @@ class OffLines {
       line_ = std::string_view(text_).substr(pos_, end - pos_);
       pos_ = end + 1;
       ++number_;
-      if (const auto hash = line_.find('#'); hash != std::string_view::npos) line_ = line_.substr(0, hash);
+      if (const auto hash = line_.find('#'); hash != std::string_view::npos)
+        line_ = line_.substr(0, hash);
       cursor_ = 0;
       skip_space();
       if (cursor_ < line_.size()) return true;
@@ -41,16 +43,12 @@ class OffLines {
   std::string_view token() {
     skip_space();
     const std::size_t start = cursor_;
-    while (cursor_ < line_.size() && !std::isspace(static_cast<unsigned char>(line_[cursor_]))) ++cursor_;
+    while (cursor_ < line_.size() && !std::isspace(static_cast<unsigned char>(line_[cursor_])))
+      ++cursor_;
     return line_.substr(start, cursor_ - start);
   }
   [[noreturn]] void fail(const std::string& why) const {
     throw InputError(path_, "line " + std::to_string(number_) + ": " + why);
-  }
-  static std::string quoted(std::string_view token) {
-    std::string out = "'";
-    for (char c : token.substr(0, 24)) out += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-    return out + (token.size() > 24 ? "...'" : "'");
   }
   double number() {
     const std::string_view t = token();
@@ -63,22 +61,24 @@ class OffLines {
       const std::string copy(t);
       char* end = nullptr;
       value = std::strtod(copy.c_str(), &end);
-      if (end == copy.c_str() || *end != '\0') fail(quoted(t) + " is not a number");
+      if (end == copy.c_str() || *end != '\0') fail(quoted_token(t) + " is not a number");
     }
-    if (!std::isfinite(value)) fail("non-finite coordinate " + quoted(t) + " (NaN or Inf)");
+    if (!std::isfinite(value)) fail("non-finite coordinate " + quoted_token(t) + " (NaN or Inf)");
     return value;
   }
   long long integer(const char* what) {
     const std::string_view t = token();
     long long value = 0;
     const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-    if (t.empty() || ec != std::errc() || ptr != t.data() + t.size()) fail(std::string("bad ") + what + " " + quoted(t));
+    if (t.empty() || ec != std::errc() || ptr != t.data() + t.size())
+      fail(std::string("bad ") + what + " " + quoted_token(t));
     return value;
   }
 
  private:
   void skip_space() {
-    while (cursor_ < line_.size() && std::isspace(static_cast<unsigned char>(line_[cursor_]))) ++cursor_;
+    while (cursor_ < line_.size() && std::isspace(static_cast<unsigned char>(line_[cursor_])))
+      ++cursor_;
   }
   std::string path_;
   std::string text_;
@@ -98,13 +98,14 @@ RawMesh read_off_ascii(const std::filesystem::path& path, long long max_vertices
   const std::string_view magic = lines.token();
   if (magic.find('4') != std::string_view::npos || magic.find('n') != std::string_view::npos)
     lines.fail("4OFF and nOFF (other dimensions than 3) are not supported");
-  if (!lines.has_token() && !lines.next()) lines.fail("the header needs vertex, face and edge counts");
+  if (!lines.has_token() && !lines.next())
+    lines.fail("the header needs vertex, face and edge counts");
   const long long vertices = lines.integer("vertex count");
   const long long faces = lines.integer("face count");
   if (vertices < 0 || faces < 0) lines.fail("negative counts in the header");
   if (vertices > max_vertices)
-    lines.fail("the header declares " + std::to_string(vertices) + " vertices, more than the limit of " +
-               std::to_string(max_vertices));
+    lines.fail("the header declares " + std::to_string(vertices) +
+               " vertices, more than the limit of " + std::to_string(max_vertices));
 
   RawMesh raw;
   raw.points.reserve(static_cast<std::size_t>(vertices));
@@ -121,11 +122,13 @@ RawMesh read_off_ascii(const std::filesystem::path& path, long long max_vertices
       throw InputError(path.string(), "truncated: the header declares " + std::to_string(faces) +
                                           " faces, the file holds " + std::to_string(f));
     const long long corners = lines.integer("face corner count");
-    if (corners < 0 || corners > 1'000'000) lines.fail("a face with " + std::to_string(corners) + " corners");
+    if (corners < 0 || corners > 1'000'000)
+      lines.fail("a face with " + std::to_string(corners) + " corners");
     std::vector<int> face(static_cast<std::size_t>(corners));
     for (auto& index : face) {
       const long long i = lines.integer("vertex index");
-      if (i < -1 - 2'000'000'000LL || i > 2'000'000'000LL) lines.fail("vertex index " + std::to_string(i));
+      if (i < -1 - 2'000'000'000LL || i > 2'000'000'000LL)
+        lines.fail("vertex index " + std::to_string(i));
       index = static_cast<int>(i);
     }
     if (corners < 3) {
@@ -134,8 +137,10 @@ RawMesh read_off_ascii(const std::filesystem::path& path, long long max_vertices
     }
     if (corners > 3) ++raw.polygons_triangulated;
     if (static_cast<long long>(raw.triangles.size()) + corners - 2 > max_triangles)
-      lines.fail("more than " + std::to_string(max_triangles) + " faces, the limit (see --max-vertices)");
-    for (std::size_t k = 1; k + 1 < face.size(); ++k) raw.triangles.push_back({face[0], face[k], face[k + 1]});
+      lines.fail("more than " + std::to_string(max_triangles) +
+                 " faces, the limit (see --max-vertices)");
+    for (std::size_t k = 1; k + 1 < face.size(); ++k)
+      raw.triangles.push_back({face[0], face[k], face[k + 1]});
   }
   return raw;
 }
@@ -153,8 +158,10 @@ class BinaryCursor {
   std::uint32_t word() {
     const auto* b = reinterpret_cast<const unsigned char*>(bytes_.data() + pos_);
     pos_ += 4;
-    return big_ ? (std::uint32_t{b[0]} << 24 | std::uint32_t{b[1]} << 16 | std::uint32_t{b[2]} << 8 | b[3])
-                : (std::uint32_t{b[3]} << 24 | std::uint32_t{b[2]} << 16 | std::uint32_t{b[1]} << 8 | b[0]);
+    return big_ ? (std::uint32_t{b[0]} << 24 | std::uint32_t{b[1]} << 16 |
+                   std::uint32_t{b[2]} << 8 | b[3])
+                : (std::uint32_t{b[3]} << 24 | std::uint32_t{b[2]} << 16 |
+                   std::uint32_t{b[1]} << 8 | b[0]);
   }
   std::int32_t integer() { return static_cast<std::int32_t>(word()); }
   float real() {
@@ -178,10 +185,13 @@ RawMesh read_off_binary(const std::filesystem::path& path, long long max_vertice
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "cannot open the file for reading");
   const std::string bytes(std::istreambuf_iterator<char>(in), {});
-  auto fail = [&](const std::string& why) -> void { throw InputError(path.string(), "binary OFF: " + why); };
+  auto fail = [&](const std::string& why) -> void {
+    throw InputError(path.string(), "binary OFF: " + why);
+  };
   // The magic line, after any comment lines.
   std::size_t line = 0;
-  while (line < bytes.size() && (bytes[line] == '#' || bytes[line] == '\n' || bytes[line] == '\r')) {
+  while (line < bytes.size() &&
+         (bytes[line] == '#' || bytes[line] == '\n' || bytes[line] == '\r')) {
     const auto next = bytes.find('\n', line);
     line = next == std::string::npos ? bytes.size() : next + 1;
   }
@@ -204,7 +214,9 @@ RawMesh read_off_binary(const std::filesystem::path& path, long long max_vertice
     BinaryCursor c(bytes, start, candidate);
     const long long v = c.integer(), f = c.integer();
     c.integer();
-    if (v >= 0 && f >= 0 && static_cast<long double>(v) * vertex_floats * 4 + static_cast<long double>(f) * 8 <= c.remaining()) {
+    if (v >= 0 && f >= 0 &&
+        static_cast<long double>(v) * vertex_floats * 4 + static_cast<long double>(f) * 8 <=
+            c.remaining()) {
       big = candidate;
       break;
     }
@@ -214,7 +226,8 @@ RawMesh read_off_binary(const std::filesystem::path& path, long long max_vertice
   const long long vertices = c.integer(), faces = c.integer();
   c.integer();
   if (vertices > max_vertices)
-    fail("the header declares " + std::to_string(vertices) + " vertices, more than the limit of " + std::to_string(max_vertices));
+    fail("the header declares " + std::to_string(vertices) + " vertices, more than the limit of " +
+         std::to_string(max_vertices));
   RawMesh raw;
   raw.points.reserve(static_cast<std::size_t>(vertices));
   for (long long v = 0; v < vertices; ++v) {
@@ -229,7 +242,8 @@ RawMesh read_off_binary(const std::filesystem::path& path, long long max_vertice
     if (!c.has(4)) fail("truncated in face " + std::to_string(f));
     const long long corners = c.integer();
     if (corners < 0 || !c.has(4 * static_cast<std::size_t>(corners) + 4))
-      fail("face " + std::to_string(f) + " declares " + std::to_string(corners) + " corners (truncated or corrupt)");
+      fail("face " + std::to_string(f) + " declares " + std::to_string(corners) +
+           " corners (truncated or corrupt)");
     face.resize(static_cast<std::size_t>(corners));
     for (auto& index : face) index = c.integer();
     const long long colours = c.integer();
@@ -243,7 +257,8 @@ RawMesh read_off_binary(const std::filesystem::path& path, long long max_vertice
     if (corners > 3) ++raw.polygons_triangulated;
     if (static_cast<long long>(raw.triangles.size()) + corners - 2 > max_triangles)
       fail("more than " + std::to_string(max_triangles) + " faces, the limit (see --max-vertices)");
-    for (std::size_t k = 1; k + 1 < face.size(); ++k) raw.triangles.push_back({face[0], face[k], face[k + 1]});
+    for (std::size_t k = 1; k + 1 < face.size(); ++k)
+      raw.triangles.push_back({face[0], face[k], face[k + 1]});
   }
   return raw;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// Shared by the subcommands: Ctrl-C handling and the progress line.
+// Shared by the subcommands: Ctrl-C handling, the vertex limit, the number format of the
+// text outputs and the progress line.
 #include <chrono>
 #include <mutex>
 #include <string>

@@ -1,13 +1,12 @@
 // bsc geodesic MESH --from V [--method fmm|heat] --out FILE: geodesic distance from one
 // vertex (a file vertex index, 0-based) to every vertex.
 #include <algorithm>
-#include <charconv>
-#include <cmath>
 #include <iostream>
 #include <limits>
 #include <map>
 
 #include "atomic_file.h"
+#include "cli_support.h"
 #include "commands.h"
 #include "errors.h"
 #include "geodesics.h"
@@ -55,19 +54,11 @@ void add_geodesic_command(CLI::App& app, CommandRun& run) {
                 " is not on the mesh that is kept (unreferenced, or outside the largest "
                 "connected component)");
       const Eigen::VectorXd d = geodesic_distance(m.V, m.F, {source}, opts->method);
-      // Dropped file vertices are unreachable: "inf".
+      // Dropped file vertices are unreachable: "inf" (what to_chars writes for infinity).
       std::string text;
       text.reserve(static_cast<size_t>(file_vertices) * 14);
-      char buffer[32];
       for (int v = 0; v < file_vertices; ++v) {
-        const double value = row[v] < 0 ? std::numeric_limits<double>::infinity() : d[row[v]];
-        if (std::isinf(value)) {
-          text += "inf\n";
-          continue;
-        }
-        const auto r =
-            std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
-        text.append(buffer, r.ptr);
+        append_number(text, row[v] < 0 ? std::numeric_limits<double>::infinity() : d[row[v]]);
         text.push_back('\n');
       }
       write_text_file_atomically(opts->out, text);
