@@ -145,7 +145,16 @@ std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deform
   Eigen::MatrixXd Es(source.num_vertices(), 6), Et(target.num_vertices(), 6);
   Es << scale * deformed, nw * vertex_normals(deformed, source.F);
   Et << scale * target.V, nw * vertex_normals(target.V, target.F);
-  return min_cost_assignment(Es, Et, options.assignment, stats);
+  // A target with fewer vertices takes several sources per vertex; the flow then needs
+  // proportionally more candidates to share them out as well (crane as half its points:
+  // skinning RMSE 2.81 % with 16 candidates against 2.94 % with 8).
+  AssignmentOptions assignment = options.assignment;
+  const double sources_per_target =
+      static_cast<double>(source.num_vertices()) / std::max(1, target.num_vertices());
+  if (sources_per_target > 1)
+    assignment.candidates = static_cast<int>(std::lround(
+        assignment.candidates * std::min(sources_per_target, options.max_candidate_scale)));
+  return min_cost_assignment(Es, Et, assignment, stats);
 }
 
 }  // namespace

@@ -88,6 +88,8 @@ struct CorrespondenceOptions {
   ZoomOutOptions zoomout;
   double normal_weight = 0.05;  // normals' share of the final embedding (x sqrt(area))
   AssignmentOptions assignment;
+  // The final map's candidates grow with the sources per target vertex, up to this factor.
+  double max_candidate_scale = 4.0;
 };
 
 // What correspondence needs of one shape; built once per mesh (the source's is shared by

@@ -94,6 +94,18 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   return source;
 }
 
+Vertices rig_fit_targets(const FrameResult& frame, const JobOptions& options) {
+  const Vertices& target_V = frame.mesh.V;  // what the map indexes (a point set: its points)
+  if (!options.fit_to_map || frame.map.size() != static_cast<size_t>(frame.aligned.rows()))
+    return frame.aligned;
+  Vertices targets(frame.aligned.rows(), 3);
+  for (Eigen::Index i = 0; i < targets.rows(); ++i) {
+    const int t = frame.map[i];
+    targets.row(i) = t >= 0 && t < target_V.rows() ? target_V.row(t) : frame.aligned.row(i);
+  }
+  return targets;
+}
+
 namespace {
 
 // Transfer, bone transforms and quality figures of a frame whose correspondence is known.
@@ -112,7 +124,8 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   auto t = std::chrono::steady_clock::now();
   frame.joints = transfer_joints(source.skeleton, source.mesh.V, source.joint_groups, frame.map,
                                  frame.mesh.V, options.transfer);
-  frame.global = bone_transforms(source.skeleton, source.mesh.V, frame.aligned, source.bone_region,
+  const Vertices fit_targets = rig_fit_targets(frame, options);
+  frame.global = bone_transforms(source.skeleton, source.mesh.V, fit_targets, source.bone_region,
                                  frame.joints);
   frame.timings_ms["transfer"] = elapsed_ms(t);
   const Mesh& surface = frame.surface ? *frame.surface : frame.mesh;
@@ -130,9 +143,9 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   probe.weights = source.weights;
   const Vertices skinned = skin_vertices(probe, frame.global);
   const double diagonal = bounding_box(source.mesh.V).diagonal();
-  frame.quality["skinning_fit_rmse"] = std::sqrt((skinned - frame.aligned).squaredNorm() /
-                                                 std::max<Eigen::Index>(1, skinned.rows())) /
-                                       diagonal;
+  frame.quality["skinning_fit_rmse"] =
+      std::sqrt((skinned - fit_targets).squaredNorm() / std::max<Eigen::Index>(1, skinned.rows())) /
+      diagonal;
 }
 
 // The source's features for point-set targets, made once (by whichever frame comes first).
@@ -222,7 +235,12 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
 Rig assemble_rig(const SourceResult& source,
                  const std::vector<std::shared_ptr<const FrameResult>>& frames,
                  const JobOptions& options, const CancelToken* cancel,
-                 std::vector<double>* fit_history) {
+                 std::vector<double>* fit_history, std::map<std::string, double>* timings_ms) {
+  auto t = std::chrono::steady_clock::now();
+  auto lap = [&](const char* stage) {
+    if (timings_ms) (*timings_ms)[stage] = elapsed_ms(t);
+    t = std::chrono::steady_clock::now();
+  };
   Rig rig;
   rig.source_file = source.file;
   rig.bind_mesh = source.mesh;
@@ -237,7 +255,7 @@ Rig assemble_rig(const SourceResult& source,
     used.push_back(f.get());
     if (options.refine_rig) {
       RigFitFrame frame;
-      frame.targets = f->aligned;
+      frame.targets = rig_fit_targets(*f, options);
       frame.surface = f->surface ? f->surface.get() : f->mesh.num_faces() > 0 ? &f->mesh : nullptr;
       frame.joints = f->joints;
       frame.global = f->global;
@@ -255,6 +273,7 @@ Rig assemble_rig(const SourceResult& source,
       for (double h : history) fit_history->push_back(h / diagonal);
     }
   }
+  lap("rig refinement");
   if (options.joints_inside) {
     const std::vector<int> parents = source.skeleton.parents();
     parallel_for(static_cast<int>(used.size()), options.threads, [&](int t) {
@@ -266,6 +285,7 @@ Rig assemble_rig(const SourceResult& source,
       pull_joints_inside(rig.frames[t].global, f.joints, surface, parents, f.mesh.is_point_set());
     });
   }
+  lap("joints inside");
   return rig;
 }
 

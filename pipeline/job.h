@@ -12,11 +12,11 @@
 
 #include "correspondence.h"
 #include "parallel.h"
+#include "rig.h"
 #include "rig_refine.h"
+#include "skeleton.h"
 #include "skinning.h"
 #include "transfer.h"
-#include "rig.h"
-#include "skeleton.h"
 #include "validation.h"
 
 namespace bsc {
@@ -30,7 +30,7 @@ struct StageProgress {
 using ProgressCallback = std::function<void(const StageProgress&)>;
 
 struct JobOptions {
-  int threads = 0;          // 0: every core
+  int threads = 0;  // 0: every core
   double fps = 30.0;
   std::string source_skeleton_file;  // given skeleton instead of extraction (may be empty)
   LoadOptions load;
@@ -43,6 +43,12 @@ struct JobOptions {
   // Refine weights and transforms against the whole sequence (assemble_rig).
   bool refine_rig = true;
   RigRefineOptions refine;
+  // What the rig is fitted to, per source vertex: the target vertex the final map gives
+  // it, or its position on the registered (aligned) source. The final map is a min-cost
+  // flow that shares the target's vertices out evenly, which undoes much of the
+  // registration's local sliding (crane, 175 frames: skinning RMSE 1.91 % against 2.12 %
+  // of the diagonal, CV max 4.1 % against 4.3 %; CesiumMan RMSE 0.74 % against 0.97 %).
+  bool fit_to_map = true;
   // Joint positions reported per frame (skeletons.json): the rig's articulated joints
   // (constant bone lengths, placed by the refined fit) or the raw transfer (centroids of
   // the mapped joint groups, paper eq. 12).
@@ -63,16 +69,16 @@ struct JobOptions {
 struct SourceResult {
   std::string file;
   Mesh mesh;
-  std::vector<int> file_index;          // mesh vertex -> vertex in the file
-  Skeleton skeleton;                    // empty until the skeleton stage has run
-  std::vector<int> vertex_joint;        // each vertex's joint (the joint-to-surface map)
+  std::vector<int> file_index;    // mesh vertex -> vertex in the file
+  Skeleton skeleton;              // empty until the skeleton stage has run
+  std::vector<int> vertex_joint;  // each vertex's joint (the joint-to-surface map)
   // Per joint, the "core" vertices whose centroid is the joint: a ring around the limb at
   // the joint (the whole extremity at an end joint). Transfer carries these through the
   // correspondence: target joint = centroid of the mapped core (paper eq. 12).
   std::vector<std::vector<int>> joint_groups;
   SkinWeights weights;
-  std::vector<int> bone_region;         // each vertex's driving joint (skinning.h bone_regions)
-  std::vector<int> base_points;         // vertex indices
+  std::vector<int> bone_region;  // each vertex's driving joint (skinning.h bone_regions)
+  std::vector<int> base_points;  // vertex indices
   std::shared_ptr<const ShapeFeatures> features;  // what correspondence needs of the source
   // `features` as point-set targets need them (point_set_target.h
   // source_features_for_point_sets): made by the first point-set frame, shared by all.
@@ -84,23 +90,23 @@ struct SourceResult {
   // Named per-vertex scalar fields for display (e.g. "sihks", "weights:<joint>").
   std::map<std::string, Eigen::VectorXf> fields;
   std::map<std::string, double> timings_ms;
-  std::vector<std::string> notes;       // problems found and reported, not fatal
+  std::vector<std::string> notes;  // problems found and reported, not fatal
 };
 
 struct FrameResult {
-  int index = 0;                        // position in the input sequence
+  int index = 0;  // position in the input sequence
   std::string file;
-  Mesh mesh;                            // a point set (no faces) for a point-set target
+  Mesh mesh;  // a point set (no faces) for a point-set target
   // A point-set target's surface: the points with the mesh reconstructed from their
   // one-rings (for closest-point fits and inside tests); null for a mesh target.
   std::shared_ptr<const Mesh> surface;
-  std::string error;                    // set when this frame was skipped
-  std::vector<int> map;                 // source vertex -> target vertex
-  Vertices aligned;                     // each source vertex's position on the target
-  Vertices joints;                      // transferred joint positions (one row per joint)
-  std::vector<RigidTransform> global;   // bone transforms (rig.h convention)
+  std::string error;                   // set when this frame was skipped
+  std::vector<int> map;                // source vertex -> target vertex
+  Vertices aligned;                    // each source vertex's position on the target
+  Vertices joints;                     // transferred joint positions (one row per joint)
+  std::vector<RigidTransform> global;  // bone transforms (rig.h convention)
   std::vector<int> base_points;
-  std::string symmetry;                 // the left/right decision taken
+  std::string symmetry;  // the left/right decision taken
   double symmetry_confidence = 0;
   std::map<std::string, double> timings_ms;
   std::map<std::string, double> quality;
@@ -108,27 +114,36 @@ struct FrameResult {
 };
 
 // Loads and validates the source and builds its skeleton, groups and weights.
-std::shared_ptr<const SourceResult> prepare_source(const std::string& source_file, const JobOptions& options,
+std::shared_ptr<const SourceResult> prepare_source(const std::string& source_file,
+                                                   const JobOptions& options,
                                                    const CancelToken& cancel,
                                                    const ProgressCallback& progress = {});
 
 // Correspondence, transfer and bone transforms of one target, a mesh or a point set (no
 // faces). Never throws for a bad frame: the problem goes into FrameResult::error.
-std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index, const std::string& file,
-                                                 Mesh target, const JobOptions& options, const CancelToken& cancel);
+std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index,
+                                                 const std::string& file, Mesh target,
+                                                 const JobOptions& options,
+                                                 const CancelToken& cancel);
 
 // Re-does `frame` starting from where the source sat on `neighbour` (an adjacent frame of
 // an ordered sequence): registration from that placement, no base points. For temporal
 // repair of a frame whose left/right or placement disagrees with its neighbours.
-std::shared_ptr<const FrameResult> track_frame(const SourceResult& source, const FrameResult& neighbour,
+std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
+                                               const FrameResult& neighbour,
                                                const FrameResult& frame, const JobOptions& options,
                                                const CancelToken& cancel);
 
 // Collects the frames that succeeded, in input order, into a rig; with
 // options.refine_rig, refines weights and transforms against all of them (the fit's
 // RMSE before and after, / bbox diagonal, goes to *fit_history when given).
-Rig assemble_rig(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
+// Where the rig fit wants each source vertex in a frame (JobOptions::fit_to_map).
+Vertices rig_fit_targets(const FrameResult& frame, const JobOptions& options);
+
+Rig assemble_rig(const SourceResult& source,
+                 const std::vector<std::shared_ptr<const FrameResult>>& frames,
                  const JobOptions& options, const CancelToken* cancel = nullptr,
-                 std::vector<double>* fit_history = nullptr);
+                 std::vector<double>* fit_history = nullptr,
+                 std::map<std::string, double>* timings_ms = nullptr);
 
 }  // namespace bsc

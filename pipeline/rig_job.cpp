@@ -16,12 +16,17 @@
 namespace bsc {
 namespace {
 
-nlohmann::ordered_json report_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
-                                   const JobOptions& options, double wall_seconds, const std::vector<double>& fit_history) {
+nlohmann::ordered_json report_json(const SourceResult& source,
+                                   const std::vector<std::shared_ptr<const FrameResult>>& frames,
+                                   const JobOptions& options, double wall_seconds,
+                                   const std::vector<double>& fit_history,
+                                   const std::map<std::string, double>& job_timings) {
   nlohmann::ordered_json r;
   r["generator"] = std::string("BSC Rig ") + BSC_VERSION;
   r["threads"] = resolve_thread_count(options.threads);
   r["wall_seconds"] = wall_seconds;
+  // Wall time of the job's phases (the frames' own stages are under each frame).
+  r["job_timings_ms"] = job_timings;
   auto& s = r["source"];
   s["file"] = source.file;
   s["vertices"] = source.mesh.num_vertices();
@@ -77,8 +82,8 @@ nlohmann::ordered_json report_json(const SourceResult& source, const std::vector
 
 }  // namespace
 
-RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, const CancelToken& cancel,
-                          const ProgressCallback& progress) {
+RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
+                          const CancelToken& cancel, const ProgressCallback& progress) {
   const auto start = std::chrono::steady_clock::now();
   ensure_output_directory(input.out_dir);
   RigJobSummary summary;
@@ -86,6 +91,14 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
   if (input.frames.empty()) throw InputError(input.source, "no frames given");
 
   const auto source = prepare_source(input.source, options, cancel, progress);
+  std::map<std::string, double> job_timings;
+  auto phase_start = start;
+  auto lap = [&](const char* phase) {
+    const auto now = std::chrono::steady_clock::now();
+    job_timings[phase] = std::chrono::duration<double, std::milli>(now - phase_start).count();
+    phase_start = now;
+  };
+  lap("source");
 
   std::vector<std::shared_ptr<const FrameResult>> frames(input.frames.size());
   std::atomic<int> done{0};
@@ -107,7 +120,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
     parallel_for(total, options.threads, [&](int i) {
       cancel.throw_if_cancelled();
       auto loaded = load_frame(i);
-      frames[i] = loaded->ok() ? process_frame(*source, i, loaded->file, std::move(loaded->mesh), options, cancel)
+      frames[i] = loaded->ok() ? process_frame(*source, i, loaded->file, std::move(loaded->mesh),
+                                               options, cancel)
                                : std::shared_ptr<const FrameResult>(loaded);
       if (progress) progress({"frames", ++done, total});
     });
@@ -132,7 +146,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
             auto tracked = track_frame(*source, *previous, *loaded, options, cancel);
             const double cost = tracked->ok() ? tracked->quality.at("alignment_cost") : 1e9;
             const double reference = previous->quality.at("alignment_cost");
-            if (tracked->ok() && cost <= options.tracking_cost_ratio * reference + options.tracking_cost_margin) {
+            if (tracked->ok() &&
+                cost <= options.tracking_cost_ratio * reference + options.tracking_cost_margin) {
               result = tracked;
               ++since_check;
             }
@@ -149,35 +164,42 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
     });
   }
   cancel.throw_if_cancelled();
+  lap("frames");
   if (progress) progress({"temporal consistency", 0, 1});
   summary.recovered = recover_failed_frames(*source, frames, options, cancel);
   summary.temporally_repaired = repair_temporal_consistency(*source, frames, options, cancel);
   if (progress) progress({"temporal consistency", 1, 1});
+  lap("temporal consistency");
 
   for (const auto& f : frames) {
-    if (f->ok()) ++summary.frames_done;
-    else summary.skipped.push_back(f->error);
+    if (f->ok())
+      ++summary.frames_done;
+    else
+      summary.skipped.push_back(f->error);
   }
   if (summary.frames_done == 0) throw InputError(input.source, "no frame could be processed");
 
   if (progress) progress({"rig", 0, 1});
   std::vector<double> fit_history;
-  const Rig rig = assemble_rig(*source, frames, options, &cancel, &fit_history);
+  const Rig rig = assemble_rig(*source, frames, options, &cancel, &fit_history, &job_timings);
+  phase_start = std::chrono::steady_clock::now();
   if (progress) progress({"rig", 1, 1});
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<Vertices> rig_joints(frames.size());
   if (options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig) {
     size_t r = 0;
     for (size_t k = 0; k < frames.size() && r < rig.frames.size(); ++k) {
       if (!frames[k]->ok() || frames[k]->global.empty()) continue;
       Vertices P(rig.skeleton.size(), 3);
-      for (int j = 0; j < rig.skeleton.size(); ++j) P.row(j) = rig.frames[r].global[j].translation.transpose();
+      for (int j = 0; j < rig.skeleton.size(); ++j)
+        P.row(j) = rig.frames[r].global[j].translation.transpose();
       rig_joints[k] = std::move(P);
       ++r;
     }
   }
   const auto skeletons = skeletons_json(*source, frames, &rig_joints);
-  auto report = report_json(*source, frames, options, wall, fit_history);
+  auto report = report_json(*source, frames, options, wall, fit_history, job_timings);
   {
     // Figures of the skeletons as written: bone-length variation and inside rate.
     std::vector<Vertices> written;
@@ -194,18 +216,24 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
       const Mesh& mesh = frame.surface ? *frame.surface : frame.mesh;
       if (mesh.num_faces() == 0) return;
       const Eigen::VectorXd wn = winding_numbers(mesh.V, mesh.F, written[w], 1);
-      for (Eigen::Index j = 0; j < wn.size(); ++j) inside[w] += is_inside(wn[j]) / static_cast<double>(wn.size());
+      for (Eigen::Index j = 0; j < wn.size(); ++j)
+        inside[w] += is_inside(wn[j]) / static_cast<double>(wn.size());
     });
     double inside_rate = 0;
     for (double v : inside) inside_rate += v / std::max<size_t>(1, inside.size());
     report["quality"]["joints_written"] =
-        options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig ? "rig (articulated)" : "transfer";
+        options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig
+            ? "rig (articulated)"
+            : "transfer";
     report["quality"]["bone_length_cv_mean"] = cv.mean_cv;
     report["quality"]["bone_length_cv_max"] = cv.max_cv;
     report["quality"]["inside_rate"] = inside_rate;
   }
+  lap("written skeletons' figures");
+  report["job_timings_ms"] = job_timings;
   for (int f : summary.recovered) report["recovered_from_neighbours"].push_back(frames[f]->file);
-  for (int f : summary.temporally_repaired) report["temporally_repaired"].push_back(frames[f]->file);
+  for (int f : summary.temporally_repaired)
+    report["temporally_repaired"].push_back(frames[f]->file);
   cancel.throw_if_cancelled();
   const auto skeletons_path = input.out_dir / "skeletons.json";
   const auto report_path = input.out_dir / "report.json";
@@ -216,7 +244,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options, c
   const auto rig_path = input.out_dir / "rig.glb";
   export_rig_gltf(rig, rig_path, {});
   summary.written.push_back(rig_path.string());
-  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 
