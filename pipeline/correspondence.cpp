@@ -148,13 +148,37 @@ std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deform
   // A target with fewer vertices takes several sources per vertex; the flow then needs
   // proportionally more candidates to share them out as well (crane as half its points:
   // skinning RMSE 2.81 % with 16 candidates against 2.94 % with 8).
-  AssignmentOptions assignment = options.assignment;
+  AssignmentOptions assignment = options.final_assignment;
   const double sources_per_target =
       static_cast<double>(source.num_vertices()) / std::max(1, target.num_vertices());
   if (sources_per_target > 1)
     assignment.candidates = static_cast<int>(std::lround(
         assignment.candidates * std::min(sources_per_target, options.max_candidate_scale)));
   return min_cost_assignment(Es, Et, assignment, stats);
+}
+
+// The final map off a registration, then the map rounds (CorrespondenceOptions::map_rounds):
+// the source registered again towards the map's target vertices, and the map read off anew.
+void final_map(const Mesh& source, const DeformationGraph& graph, const RegistrationTarget& target,
+               const Mesh& target_mesh, double sqrt_area, RegistrationResult registered,
+               RegistrationOptions registration, const CorrespondenceOptions& options,
+               CorrespondenceResult& result, AssignmentStats* stats, const CancelToken* cancel) {
+  const int n = source.num_vertices();
+  const Eigen::VectorXd trust = Eigen::VectorXd::Ones(n);
+  registration.iterations = options.map_round_iterations;
+  for (int round = 0;; ++round) {
+    result.map =
+        map_aligned_surfaces(source, registered.deformed, target_mesh, sqrt_area, options, stats);
+    if (round == options.map_rounds) break;
+    check(cancel);
+    Vertices mapped(n, 3);
+    for (int i = 0; i < n; ++i) mapped.row(i) = target_mesh.V.row(result.map[i]);
+    registered =
+        register_nonrigid(source, graph, target, mapped, trust, sqrt_area, registration, cancel);
+  }
+  result.registration_residual = registered.residual.empty() ? 0.0 : registered.residual.back();
+  result.alignment_cost = registered.alignment_cost();
+  result.aligned = std::move(registered.deformed);
 }
 
 }  // namespace
@@ -501,16 +525,14 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
       t = Clock::now();
     }
     // Continuing a trial starts from a placement already on the target: fewer steps.
-    if (continue_trial) registration.iterations = options.tracking_iterations;
-    const auto reg = register_nonrigid(source.mesh, *source.graph, *registration_target, prior,
-                                       trust, target.sqrt_area, registration, cancel);
-    result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
-    result.alignment_cost = reg.alignment_cost();
-    result.aligned = reg.deformed;
+    RegistrationOptions full = registration;
+    if (continue_trial) full.iterations = options.trial_continuation_iterations;
+    auto reg = register_nonrigid(source.mesh, *source.graph, *registration_target, prior, trust,
+                                 target.sqrt_area, full, cancel);
     result.timings_ms["registration"] = ms_since(t);
     t = Clock::now();
-    result.map = map_aligned_surfaces(source.mesh, reg.deformed, target.mesh, target.sqrt_area,
-                                      options, &stats);
+    final_map(source.mesh, *source.graph, *registration_target, target.mesh, target.sqrt_area,
+              std::move(reg), registration, options, result, &stats, cancel);
     result.timings_ms["final assignment"] = ms_since(t);
   } else {
     result.aligned.resize(source.mesh.num_vertices(), 3);
@@ -531,17 +553,15 @@ CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Me
   auto t = Clock::now();
   RegistrationOptions registration = options.registration;
   registration.iterations = options.tracking_iterations;
-  const auto reg =
-      register_nonrigid(source.mesh, *source.graph, target_mesh, prior,
+  const RegistrationTarget registration_target(target_mesh);
+  auto reg =
+      register_nonrigid(source.mesh, *source.graph, registration_target, prior,
                         Eigen::VectorXd::Ones(prior.rows()), sqrt_area, registration, cancel);
-  result.registration_residual = reg.residual.empty() ? 0.0 : reg.residual.back();
-  result.alignment_cost = reg.alignment_cost();
-  result.aligned = reg.deformed;
   result.timings_ms["registration"] = ms_since(t);
   t = Clock::now();
   AssignmentStats stats;
-  result.map =
-      map_aligned_surfaces(source.mesh, reg.deformed, target_mesh, sqrt_area, options, &stats);
+  final_map(source.mesh, *source.graph, registration_target, target_mesh, sqrt_area, std::move(reg),
+            options.registration, options, result, &stats, cancel);
   result.embedding_residual = stats.mean_cost;
   result.timings_ms["final assignment"] = ms_since(t);
   return result;

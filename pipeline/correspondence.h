@@ -78,17 +78,34 @@ struct CorrespondenceOptions {
   // read the final map off the aligned surfaces.
   bool register_surfaces = true;
   RegistrationOptions registration;
-  // Registration steps from a known placement: the chosen hypothesis's trial (continued by
-  // the full registration), or a neighbouring frame (correspond_from_prior).
+  // Registration steps from a known placement: a neighbouring frame (correspond_from_prior),
+  // and the chosen hypothesis's trial, continued on every vertex before the final map.
   int tracking_iterations = 10;
+  int trial_continuation_iterations = 5;
+  // The final map is a min-cost flow off the aligned surfaces, which shares the target's
+  // vertices out evenly and so undoes much of the registration's sliding. The source is
+  // then registered again towards that map (`map_round_iterations` steps) and the map read
+  // off anew, `map_rounds` times: each round carries the evenness into the smooth
+  // placement. Measured on the crane's 174 pairs: mean error 0.0177 with one flow of 8
+  // candidates and 10 continuation steps; 0.0144 with 5 steps, a flow of 3 candidates and
+  // 2 rounds of 3 steps and 3 candidates, in about the same time (0.0130 with 3 rounds;
+  // CesiumMan: 0.0073 -> 0.0063).
+  int map_rounds = 2;
+  int map_round_iterations = 3;
   // Spectral refinement (ZoomOut) of the BSC map on samples, before the registration.
   bool spectral_refinement = false;  // off: measured not to lower the error after registration
   int source_samples = 2000;         // farthest-point samples of the source
   int target_samples = 3000;         // spread samples of the target
   ZoomOutOptions zoomout;
-  double normal_weight = 0.05;  // normals' share of the final embedding (x sqrt(area))
-  AssignmentOptions assignment;
-  // The final map's candidates grow with the sources per target vertex, up to this factor.
+  double normal_weight = 0.05;   // normals' share of the final embedding (x sqrt(area))
+  AssignmentOptions assignment;  // the paper's map (min-cost flow on the embedding)
+  // The final map's flow: between aligned surfaces each vertex's image is close by, so few
+  // candidates do; they grow with the sources per target vertex, up to max_candidate_scale.
+  AssignmentOptions final_assignment = [] {
+    AssignmentOptions o;
+    o.candidates = 3;
+    return o;
+  }();
   double max_candidate_scale = 4.0;
 };
 
