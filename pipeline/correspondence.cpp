@@ -146,8 +146,8 @@ std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deform
   Es << scale * deformed, nw * vertex_normals(deformed, source.F);
   Et << scale * target.V, nw * vertex_normals(target.V, target.F);
   // A target with fewer vertices takes several sources per vertex; the flow then needs
-  // proportionally more candidates to share them out as well (crane as half its points:
-  // skinning RMSE 2.81 % with 16 candidates against 2.94 % with 8).
+  // proportionally more candidates to share them out as well (crane as half its points,
+  // single flow of 8 candidates: skinning RMSE 2.94 %, 2.81 % with the candidates doubled).
   AssignmentOptions assignment = options.final_assignment;
   const double sources_per_target =
       static_cast<double>(source.num_vertices()) / std::max(1, target.num_vertices());

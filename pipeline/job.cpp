@@ -236,10 +236,10 @@ Rig assemble_rig(const SourceResult& source,
                  const std::vector<std::shared_ptr<const FrameResult>>& frames,
                  const JobOptions& options, const CancelToken* cancel,
                  std::vector<double>* fit_history, std::map<std::string, double>* timings_ms) {
-  auto t = std::chrono::steady_clock::now();
+  auto phase_start = std::chrono::steady_clock::now();
   auto lap = [&](const char* stage) {
-    if (timings_ms) (*timings_ms)[stage] = elapsed_ms(t);
-    t = std::chrono::steady_clock::now();
+    if (timings_ms) (*timings_ms)[stage] = elapsed_ms(phase_start);
+    phase_start = std::chrono::steady_clock::now();
   };
   Rig rig;
   rig.source_file = source.file;

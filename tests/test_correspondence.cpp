@@ -114,6 +114,29 @@ TEST(Correspondence, AnotherPoseOfTheBundledWalk) {
   EXPECT_GT(e.under_010, 0.9);
 }
 
+// The map rounds (the source registered again towards the final flow's map, the map read
+// off anew) carry the flow's evenness into the placement: the map ends closer to the truth
+// than the single flow's, on the whole walk.
+TEST(Correspondence, MapRoundsBringTheMapCloserToTheTruth) {
+  const CorrespondenceOptions rounds;
+  ASSERT_GT(rounds.map_rounds, 0);
+  CorrespondenceOptions single = rounds;
+  single.map_rounds = 0;
+  const Mesh source = bundled_frame(0);
+  const ShapeFeatures s = shape_features(source, rounds, true);
+  double with_rounds = 0, without = 0;
+  for (int k : {5, 11, 17, 23}) {
+    const Mesh target = bundled_frame(k);
+    const ShapeFeatures t = shape_features(target, rounds, false);
+    const auto truth = identity(target.num_vertices());
+    with_rounds += error_of(target, correspond(s, t, rounds).map, truth).mean;
+    without += error_of(target, correspond(s, t, single).map, truth).mean;
+  }
+  std::cout << "[ info ] mean error over 4 frames: " << with_rounds / 4 << " with "
+            << rounds.map_rounds << " map rounds, " << without / 4 << " without\n";
+  EXPECT_LT(with_rounds, 0.95 * without);
+}
+
 // A source's stored base-pair angles (built once for a sequence) are the ones a frame
 // would compute itself: the same map with the table as without it.
 TEST(Correspondence, StoredBasePairAnglesGiveTheSameMap) {
