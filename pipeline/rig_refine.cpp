@@ -107,8 +107,10 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   // Per frame and vertex: the surface vertex nearest to the map target, whose normal the
   // skinned vertex's closest point must agree with (the targets do not change: found once).
   std::vector<std::vector<int>> reference(T);
+  // Without a surface share the surfaces are not read at all.
+  const bool use_surfaces = options.surface_weight > 0;
   parallel_for(T, options.threads, [&](int t) {
-    if (!frames[t].surface) return;
+    if (!frames[t].surface || !use_surfaces) return;
     trees[t] = std::make_unique<KdTree>(frames[t].surface->V);
     surface_normals[t] = vertex_normals(frames[t].surface->V, frames[t].surface->F);
     reference[t].resize(frames[t].targets.rows());
@@ -120,7 +122,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   std::vector<Vertices> fit_targets(T);
   auto update_targets = [&](int t) {
     fit_targets[t] = frames[t].targets;
-    if (!frames[t].surface) return;
+    if (!frames[t].surface || !use_surfaces) return;
     const Vertices x = skinned[t];
     const auto& S = *frames[t].surface;
     std::vector<int> idx;
