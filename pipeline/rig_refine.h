@@ -32,12 +32,12 @@ struct RigRefineOptions {
   bool rigid_bones = true;
   // With surfaces: the share of each target taken from the closest surface point (the
   // rest stays with the map's target), and the largest accepted distance (x bbox diagonal).
-  // Off by default: the rig is fitted to the final map's target vertices (JobOptions::
-  // fit_to_map), which lie on the surface already. Measured with 0.7 against 0 (crane, 175
-  // frames): skinning RMSE 1.83 / 1.82 %, CV max 4.9 / 3.9 %, refinement 4.3 / 1.1 s;
-  // crane as half its points: RMSE ratio 1.49 / 1.47; CesiumMan: RMSE 0.68 / 0.77 %,
-  // joint error 0.37 / 0.35 % of the height.
-  double surface_weight = 0.0;
+  // 0 leaves the surfaces unread. Measured with 0.7 against 0, the rig fitted to the final
+  // map's target vertices (JobOptions::fit_to_map): crane, 175 frames: skinning RMSE 1.83 /
+  // 1.82 %, CV max 4.9 / 3.9 %, refinement 4.3 / 1.1 s; crane as half its points: RMSE
+  // ratio 1.49 / 1.47; CesiumMan with its given skeleton: RMSE 0.68 / 0.77 %; CesiumMan
+  // with the extracted skeleton (scripts/run-default.sh): RMSE 1.76 / 2.25 %. Kept on.
+  double surface_weight = 0.7;
   double surface_max_distance = 0.04;
   double surface_min_normal_dot = 0.5;
   int threads = 0;
