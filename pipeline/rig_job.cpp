@@ -19,14 +19,11 @@ namespace {
 nlohmann::ordered_json report_json(const SourceResult& source,
                                    const std::vector<std::shared_ptr<const FrameResult>>& frames,
                                    const JobOptions& options, double wall_seconds,
-                                   const std::vector<double>& fit_history,
-                                   const std::map<std::string, double>& job_timings) {
+                                   const std::vector<double>& fit_history) {
   nlohmann::ordered_json r;
   r["generator"] = std::string("BSC Rig ") + BSC_VERSION;
   r["threads"] = resolve_thread_count(options.threads);
   r["wall_seconds"] = wall_seconds;
-  // Wall time of the job's phases (the frames' own stages are under each frame).
-  r["job_timings_ms"] = job_timings;
   auto& s = r["source"];
   s["file"] = source.file;
   s["vertices"] = source.mesh.num_vertices();
@@ -199,7 +196,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     }
   }
   const auto skeletons = skeletons_json(*source, frames, &rig_joints);
-  auto report = report_json(*source, frames, options, wall, fit_history, job_timings);
+  auto report = report_json(*source, frames, options, wall, fit_history);
   {
     // Figures of the skeletons as written: bone-length variation and inside rate.
     std::vector<Vertices> written;
@@ -230,6 +227,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     report["quality"]["inside_rate"] = inside_rate;
   }
   lap("written skeletons' figures");
+  // Wall time of the job's phases (the frames' own stages are under each frame).
   report["job_timings_ms"] = job_timings;
   for (int f : summary.recovered) report["recovered_from_neighbours"].push_back(frames[f]->file);
   for (int f : summary.temporally_repaired)
