@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <unordered_set>
 
 #include "kdtree.h"
@@ -25,7 +26,8 @@ namespace {
 // capacity; returns map entries (or -1 where the overflow arc was used).
 std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target,
                             const std::vector<int>& sources, const std::vector<int>& targets,
-                            const std::vector<int>& spare, int k, FlowAlgorithm algorithm, int* arc_count) {
+                            const std::vector<int>& spare, int k, FlowAlgorithm algorithm,
+                            int* arc_count, const KdTree* all_targets_tree) {
   const int ns = static_cast<int>(sources.size()), nt = static_cast<int>(targets.size());
   std::vector<int> map(ns, -1);
   if (ns == 0 || nt == 0) return map;
@@ -40,7 +42,12 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
   std::vector<double> d2;
   Eigen::VectorXd q(source.cols());
   {
-    const KdTree tree(T);
+    // The caller's tree serves when every target takes part (it indexes them in order).
+    const bool all =
+        all_targets_tree && nt == static_cast<int>(target.rows()) && all_targets_tree->size() == nt;
+    std::optional<KdTree> own;
+    if (!all) own.emplace(T);
+    const KdTree& tree = all ? *all_targets_tree : *own;
     for (int i = 0; i < ns; ++i) {
       q = S.row(i).transpose();
       tree.nearest(q.data(), k, idx, d2);
@@ -90,7 +97,8 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
 }  // namespace
 
 std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target,
-                                     const AssignmentOptions& options, AssignmentStats* stats) {
+                                     const AssignmentOptions& options, AssignmentStats* stats,
+                                     const KdTree* target_tree) {
   const int ns = static_cast<int>(source.rows()), nt = static_cast<int>(target.rows());
   std::vector<int> map(ns, -1);
   if (ns == 0 || nt == 0) return map;
@@ -109,7 +117,8 @@ std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen:
         targets.push_back(j);
         spare.push_back(capacity - load[j]);
       }
-    const auto part = flow_round(source, target, pending, targets, spare, k, options.algorithm, &arcs);
+    const auto part = flow_round(source, target, pending, targets, spare, k, options.algorithm,
+                                 &arcs, target_tree);
     std::vector<int> still;
     for (size_t i = 0; i < pending.size(); ++i) {
       if (part[i] < 0) {
@@ -123,10 +132,20 @@ std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen:
   }
   const int unmatched = static_cast<int>(pending.size());
   if (!pending.empty()) {  // give up on injectivity for these: the nearest target
-    Eigen::MatrixXd rest(pending.size(), source.cols());
-    for (size_t i = 0; i < pending.size(); ++i) rest.row(i) = source.row(pending[i]);
-    const auto nearest = nearest_assignment(rest, target);
-    for (size_t i = 0; i < pending.size(); ++i) map[pending[i]] = nearest[i];
+    // A handful of sources (the usual case) is cheaper to scan against every target than
+    // a tree over the targets is to build (crane: 2 % of a rig job's time went there).
+    if (pending.size() <= 64) {
+      for (int i : pending) {
+        Eigen::Index best = 0;
+        (target.rowwise() - source.row(i)).rowwise().squaredNorm().minCoeff(&best);
+        map[i] = static_cast<int>(best);
+      }
+    } else {
+      Eigen::MatrixXd rest(pending.size(), source.cols());
+      for (size_t i = 0; i < pending.size(); ++i) rest.row(i) = source.row(pending[i]);
+      const auto nearest = nearest_assignment(rest, target);
+      for (size_t i = 0; i < pending.size(); ++i) map[pending[i]] = nearest[i];
+    }
   }
   double cost = 0;
   for (int i = 0; i < ns; ++i) cost += (source.row(i) - target.row(map[i])).norm();

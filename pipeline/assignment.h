@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "flow/min_cost_flow.h"
+#include "kdtree.h"
 
 namespace bsc {
 
@@ -30,8 +31,12 @@ struct AssignmentStats {
 // Rows of `source` and `target` are points of the same dimension. Returns, for every
 // source row, a target row. When there are at least as many targets as sources the map
 // is injective; otherwise each target takes at most ceil(n_s / n_t) sources.
+// `target_tree`, when given, is a KdTree over all of `target`'s rows: callers that assign
+// several sources to one target build it once.
 std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target,
-                                     const AssignmentOptions& options = {}, AssignmentStats* stats = nullptr);
+                                     const AssignmentOptions& options = {},
+                                     AssignmentStats* stats = nullptr,
+                                     const KdTree* target_tree = nullptr);
 
 // Nearest target row of every source row (the greedy map the flow improves on).
 std::vector<int> nearest_assignment(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target);

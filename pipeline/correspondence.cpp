@@ -135,26 +135,39 @@ HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd&
   return t;
 }
 
+// The target's side of the final map: positions (per sqrt(area)) and normals, and a tree
+// over them; the same for every flow of one pair.
+struct AlignedTarget {
+  Eigen::MatrixXd features;
+  KdTree tree;
+  AlignedTarget(const Mesh& target, double sqrt_area, double normal_weight)
+      : features(aligned_features(target.V, target.F, sqrt_area, normal_weight)), tree(features) {}
+  static Eigen::MatrixXd aligned_features(const Vertices& V, const Faces& F, double sqrt_area,
+                                          double normal_weight) {
+    Eigen::MatrixXd E(V.rows(), 6);
+    E << (1.0 / sqrt_area) * V, normal_weight * vertex_normals(V, F);
+    return E;
+  }
+};
+
 // The final map read off aligned surfaces: a flow between the registered source and the
 // target in positions (per sqrt(area)) and normals.
 std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deformed,
-                                      const Mesh& target, double sqrt_area,
+                                      const AlignedTarget& target, double sqrt_area,
                                       const CorrespondenceOptions& options,
                                       AssignmentStats* stats) {
-  const double scale = 1.0 / sqrt_area, nw = options.normal_weight;
-  Eigen::MatrixXd Es(source.num_vertices(), 6), Et(target.num_vertices(), 6);
-  Es << scale * deformed, nw * vertex_normals(deformed, source.F);
-  Et << scale * target.V, nw * vertex_normals(target.V, target.F);
+  const Eigen::MatrixXd Es =
+      AlignedTarget::aligned_features(deformed, source.F, sqrt_area, options.normal_weight);
   // A target with fewer vertices takes several sources per vertex; the flow then needs
   // proportionally more candidates to share them out as well (crane as half its points,
   // single flow of 8 candidates: skinning RMSE 2.94 %, 2.81 % with the candidates doubled).
   AssignmentOptions assignment = options.final_assignment;
-  const double sources_per_target =
-      static_cast<double>(source.num_vertices()) / std::max(1, target.num_vertices());
+  const double sources_per_target = static_cast<double>(source.num_vertices()) /
+                                    std::max<Eigen::Index>(1, target.features.rows());
   if (sources_per_target > 1)
     assignment.candidates = static_cast<int>(std::lround(
         assignment.candidates * std::min(sources_per_target, options.max_candidate_scale)));
-  return min_cost_assignment(Es, Et, assignment, stats);
+  return min_cost_assignment(Es, target.features, assignment, stats, &target.tree);
 }
 
 // The final map off a registration, then the map rounds (CorrespondenceOptions::map_rounds):
@@ -165,10 +178,11 @@ void final_map(const Mesh& source, const DeformationGraph& graph, const Registra
                CorrespondenceResult& result, AssignmentStats* stats, const CancelToken* cancel) {
   const int n = source.num_vertices();
   const Eigen::VectorXd trust = Eigen::VectorXd::Ones(n);
+  const AlignedTarget aligned_target(target_mesh, sqrt_area, options.normal_weight);
   registration.iterations = options.map_round_iterations;
   for (int round = 0;; ++round) {
-    result.map =
-        map_aligned_surfaces(source, registered.deformed, target_mesh, sqrt_area, options, stats);
+    result.map = map_aligned_surfaces(source, registered.deformed, aligned_target, sqrt_area,
+                                      options, stats);
     if (round == options.map_rounds) break;
     check(cancel);
     Vertices mapped(n, 3);

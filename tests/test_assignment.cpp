@@ -130,5 +130,56 @@ TEST(Assignment, UnequalCountsRespectCapacity) {
   EXPECT_LE(*std::max_element(load.begin(), load.end()), 3);
 }
 
+TEST(Assignment, ACallersTargetTreeGivesTheSameMap) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::MatrixXd source(800, 6), target(800, 6);
+  for (int i = 0; i < 800; ++i)
+    for (int d = 0; d < 6; ++d) {
+      source(i, d) = u(rng);
+      target(i, d) = u(rng);
+    }
+  AssignmentOptions options;
+  options.candidates = 3;
+  options.rounds = 2;  // the second round's targets are a subset: the tree must not serve it
+  const KdTree tree(target);
+  AssignmentStats own, given;
+  EXPECT_EQ(min_cost_assignment(source, target, options, &own),
+            min_cost_assignment(source, target, options, &given, &tree));
+  EXPECT_EQ(own.arcs, given.arcs);
+}
+
+// Sources the flow cannot place take their nearest target, whether there are few of them
+// (scanned) or many (a tree); every target shared by several sources has at most one
+// source that the flow placed there.
+TEST(Assignment, LeftoverSourcesTakeTheirNearestTarget) {
+  for (const int n : {60, 3000}) {
+    std::mt19937 rng(33);
+    std::uniform_real_distribution<double> u(0, 1);
+    Eigen::MatrixXd source(n, 3), target(n, 3);
+    for (int i = 0; i < n; ++i) {
+      source.row(i) << u(rng), u(rng), u(rng);
+      target.row(i) << u(rng), u(rng), u(rng);
+    }
+    AssignmentOptions options;
+    options.candidates = 1;
+    AssignmentStats stats;
+    const auto map = min_cost_assignment(source, target, options, &stats);
+    const auto nearest = nearest_assignment(source, target);
+    ASSERT_GT(stats.unmatched, 0) << n;
+    std::vector<std::vector<int>> sharing(n);
+    for (int i = 0; i < n; ++i) sharing[map[i]].push_back(i);
+    int leftovers_seen = 0;
+    for (const auto& sources : sharing) {
+      if (sources.size() < 2) continue;
+      int not_nearest = 0;
+      for (int i : sources) not_nearest += map[i] != nearest[i];
+      EXPECT_LE(not_nearest, 1) << n;
+      leftovers_seen += static_cast<int>(sources.size()) - 1;
+    }
+    EXPECT_GT(leftovers_seen, 0) << n;
+  }
+}
+
 }  // namespace
 }  // namespace bsc
