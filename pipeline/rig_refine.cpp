@@ -7,6 +7,7 @@
 
 #include "kdtree.h"
 #include "procrustes.h"
+#include "topology.h"
 
 namespace bsc {
 namespace {
@@ -107,6 +108,10 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   // Per frame and vertex: the surface vertex nearest to the map target, whose normal the
   // skinned vertex's closest point must agree with (the targets do not change: found once).
   std::vector<std::vector<int>> reference(T);
+  // With the walk: per frame, the surface's edges, and per vertex the surface vertex its
+  // last closest point was taken from (where the next search starts).
+  std::vector<VertexAdjacency> adjacency(T);
+  std::vector<std::vector<int>> last_closest(T);
   // Without a surface share the surfaces are not read at all.
   const bool use_surfaces = options.surface_weight > 0;
   parallel_for(T, options.threads, [&](int t) {
@@ -117,6 +122,10 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
     for (Eigen::Index i = 0; i < frames[t].targets.rows(); ++i) {
       const Eigen::Vector3d prior = frames[t].targets.row(i).transpose();
       reference[t][i] = trees[t]->nearest(prior.data());
+    }
+    if (options.walk_closest_points) {
+      adjacency[t] = vertex_adjacency(frames[t].surface->num_vertices(), frames[t].surface->F);
+      last_closest[t] = reference[t];
     }
   });
   std::vector<Vertices> fit_targets(T);
@@ -132,10 +141,22 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
     // map target's surface normal direction, approximated by the nearest one's.
     for (Eigen::Index i = 0; i < x.rows(); ++i) {
       const Eigen::Vector3d xi = x.row(i).transpose();
-      trees[t]->nearest(xi.data(), 4, idx, d2);
       const Eigen::Vector3d prior = frames[t].targets.row(i).transpose();
       // Reference normal: the surface normal at the map target (nearest surface vertex to it).
       const Eigen::Vector3d nref = surface_normals[t].row(reference[t][i]).transpose();
+      if (options.walk_closest_points) {
+        // The skinned vertex is near where it was (or near its map target, at first):
+        // descend from there along the surface's edges, through vertices whose normals
+        // agree with the reference, to the nearest such vertex.
+        const auto [j, best] =
+            descend_to_nearest(S.V, surface_normals[t], adjacency[t], last_closest[t][i], xi, nref,
+                               options.surface_min_normal_dot);
+        last_closest[t][i] = j;
+        idx.assign(1, j);
+        d2.assign(1, best);
+      } else {
+        trees[t]->nearest(xi.data(), 4, idx, d2);
+      }
       for (size_t c = 0; c < idx.size(); ++c) {
         if (std::sqrt(d2[c]) > max_d) break;
         const Eigen::Vector3d nj = surface_normals[t].row(idx[c]).transpose();

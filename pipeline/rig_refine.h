@@ -34,12 +34,18 @@ struct RigRefineOptions {
   // rest stays with the map's target), and the largest accepted distance (x bbox diagonal).
   // 0 leaves the surfaces unread. Measured with 0.7 against 0, the rig fitted to the final
   // map's target vertices (JobOptions::fit_to_map): crane, 175 frames: skinning RMSE 1.83 /
-  // 1.82 %, CV max 4.9 / 3.9 %, refinement 4.3 / 1.1 s; crane as half its points: RMSE
-  // ratio 1.49 / 1.47; CesiumMan with its given skeleton: RMSE 0.68 / 0.77 %; CesiumMan
-  // with the extracted skeleton (scripts/run-default.sh): RMSE 1.76 / 2.25 %. Kept on.
+  // 1.82 %, CV max 4.9 / 3.9 %, refinement 4.3 / 1.1 s (k-d tree search); crane as half its points:
+  // RMSE ratio 1.49 / 1.47; CesiumMan with its given skeleton: RMSE 0.68 / 0.77 %; CesiumMan with
+  // the extracted skeleton (scripts/run-default.sh): RMSE 1.76 / 2.25 %. Kept on.
   double surface_weight = 0.7;
   double surface_max_distance = 0.04;
   double surface_min_normal_dot = 0.5;
+  // Closest surface points by a walk along the surface's edges from the last one (from the
+  // map target's vertex at first) instead of the 4 nearest vertices from a k-d tree. Crane,
+  // 175 frames, walk against tree: refinement 2.5 / 4.2 s, skinning RMSE 1.815 / 1.832 %,
+  // CV max 4.89 / 4.87 %; crane as half its points: RMSE 2.715 / 2.722 %; CesiumMan
+  // (run-default.sh): RMSE 1.773 / 1.756 %.
+  bool walk_closest_points = true;
   int threads = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <numeric>
+#include <random>
 
 #include "bone_transforms.h"
 #include "joints_inside.h"
@@ -197,15 +198,21 @@ TEST(BoneTransforms, RecoverBendAndTwistAndReproduceThePose) {
   EXPECT_LT((g2.translation - global[2].translation).norm(), 1e-9);
 }
 
+// The arm's ground-truth rig: its skeleton with smooth (diffusion) weights.
+Rig smooth_arm_rig(const Arm& arm, const std::vector<int>& region) {
+  Rig rig;
+  rig.bind_mesh = arm.mesh;
+  rig.skeleton = arm.skeleton;
+  rig.weights = skin_weights_by_diffusion(arm.mesh.V, arm.mesh.F, region, 3, {.smoothing = 0.08});
+  return rig;
+}
+
 TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
   // Ground truth: the arm skinned with smooth weights, bent into several poses. The
   // refinement starts from one-hot weights and per-region Procrustes transforms.
   const Arm arm = make_arm();
   const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
-  Rig truth;
-  truth.bind_mesh = arm.mesh;
-  truth.skeleton = arm.skeleton;
-  truth.weights = skin_weights_by_diffusion(arm.mesh.V, arm.mesh.F, region, 3, {.smoothing = 0.08});
+  const Rig truth = smooth_arm_rig(arm, region);
   std::vector<RigFitFrame> frames;
   std::vector<Vertices> truth_positions;
   for (int t = 0; t < 6; ++t) {
@@ -234,6 +241,68 @@ TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
   EXPECT_LT(history.back(), 0.25 * history.front()) << history.front() << " -> " << history.back();
   for (size_t k = 1; k < history.size(); ++k) EXPECT_LE(history[k], history[k - 1] * 1.001);
   for (int i = 0; i < weights.num_vertices(); ++i) EXPECT_NEAR(weights.weights.row(i).sum(), 1.0, 1e-9);
+}
+
+// Targets pushed off the surface along its normals: the closest-surface-point share pulls
+// the fit back onto the surface, found by the walk along the surface's edges or by the
+// k-d tree alike.
+TEST(RigRefine, TheSurfaceShareUndoesOffSurfaceNoiseByWalkOrTree) {
+  const Arm arm = make_arm();
+  const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
+  const Rig truth = smooth_arm_rig(arm, region);
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int> sign(0, 1);
+  std::vector<Mesh> surfaces;
+  std::vector<RigFitFrame> frames;
+  for (int t = 0; t < 5; ++t) {
+    std::vector<RigidTransform> g(3);
+    for (int j = 0; j < 3; ++j) g[j].translation = arm.skeleton.joints[j].position;
+    const Eigen::Matrix3d bend = axis_angle(20.0 * t, {0, 0, 1});
+    g[1].rotation = Eigen::Quaterniond(bend);
+    g[2].rotation = g[1].rotation;
+    g[2].translation = bend * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0);
+    Mesh surface;
+    surface.V = skin_vertices(truth, g);
+    surface.F = arm.mesh.F;
+    surfaces.push_back(surface);
+    RigFitFrame f;
+    const auto normals = vertex_normals(surface.V, surface.F);
+    f.targets = surface.V;
+    for (int i = 0; i < surface.num_vertices(); ++i)
+      f.targets.row(i) += (sign(rng) ? 0.03 : -0.03) * normals.row(i);
+    f.joints.resize(3, 3);
+    for (int j = 0; j < 3; ++j) f.joints.row(j) = g[j].translation.transpose();
+    frames.push_back(f);
+  }
+  // Skinning RMSE against the noise-free surfaces after refining with `options`.
+  auto error_after = [&](RigRefineOptions options) {
+    std::vector<RigFitFrame> fit = frames;
+    for (size_t t = 0; t < fit.size(); ++t) {
+      fit[t].surface = &surfaces[t];
+      fit[t].global =
+          bone_transforms(arm.skeleton, arm.mesh.V, fit[t].targets, region, fit[t].joints);
+    }
+    SkinWeights weights = truth.weights;
+    options.iterations = 4;
+    refine_rig(arm.mesh.V, arm.skeleton, weights, fit, options);
+    Rig rig = truth;
+    rig.weights = weights;
+    double squared = 0;
+    int count = 0;
+    for (size_t t = 0; t < fit.size(); ++t) {
+      squared += (skin_vertices(rig, fit[t].global) - surfaces[t].V).squaredNorm();
+      count += surfaces[t].num_vertices();
+    }
+    return std::sqrt(squared / count);
+  };
+  RigRefineOptions none, walk, tree;
+  none.surface_weight = 0;
+  walk.walk_closest_points = true;
+  tree.walk_closest_points = false;
+  const double e_none = error_after(none), e_walk = error_after(walk), e_tree = error_after(tree);
+  EXPECT_LT(e_walk, 0.8 * e_none) << e_none << " " << e_walk;
+  EXPECT_LT(e_tree, 0.8 * e_none) << e_none << " " << e_tree;
+  EXPECT_NEAR(e_walk, e_tree, 0.1 * e_none);
 }
 
 // A joint the articulated fit put outside moves towards its transferred position just
