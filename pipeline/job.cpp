@@ -5,6 +5,7 @@
 
 #include "bone_transforms.h"
 #include "errors.h"
+#include "joint_pivots.h"
 #include "joints_inside.h"
 #include "point_set_target.h"
 #include "source_skeleton.h"
@@ -262,11 +263,30 @@ Rig assemble_rig(const SourceResult& source,
       fit.push_back(std::move(frame));
     }
   }
+  const bool pivots = options.joint_pivots == JobOptions::JointPivots::Always ||
+                      (options.joint_pivots == JobOptions::JointPivots::Extracted &&
+                       options.source_skeleton_file.empty());
+  if (pivots && used.size() >= 2) {
+    std::vector<std::vector<RigidTransform>> globals;
+    for (const auto& frame : rig.frames) globals.push_back(frame.global);
+    const Vertices old = rig.skeleton.positions();
+    const Vertices moved =
+        estimate_joint_pivots(rig.skeleton, globals, source.mesh, options.pivots);
+    std::vector<std::vector<RigidTransform>*> anchored;
+    for (auto& frame : rig.frames) anchored.push_back(&frame.global);
+    for (auto& frame : fit) anchored.push_back(&frame.global);
+    move_rest_joints(rig.skeleton, anchored, moved);
+    // The refinement ties each joint to its transferred position: that moves with it.
+    for (size_t t = 0; t < fit.size(); ++t)
+      for (int j = 0; j < rig.skeleton.size(); ++j)
+        fit[t].joints.row(j) +=
+            (fit[t].global[j].rotation * (moved.row(j) - old.row(j)).transpose()).transpose();
+  }
+  lap("joint pivots");
   if (options.refine_rig && !fit.empty()) {
     RigRefineOptions refine = options.refine;
     refine.threads = options.threads;
-    const auto history =
-        refine_rig(source.mesh.V, source.skeleton, rig.weights, fit, refine, cancel);
+    const auto history = refine_rig(source.mesh.V, rig.skeleton, rig.weights, fit, refine, cancel);
     for (size_t t = 0; t < fit.size(); ++t) rig.frames[t].global = std::move(fit[t].global);
     if (fit_history) {
       const double diagonal = bounding_box(source.mesh.V).diagonal();

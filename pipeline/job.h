@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "correspondence.h"
+#include "joint_pivots.h"
 #include "parallel.h"
 #include "rig.h"
 #include "rig_refine.h"
@@ -56,6 +57,12 @@ struct JobOptions {
   // A rig joint the fit left outside its frame's surface moves towards its transferred
   // position until it is inside (joints_inside.h).
   bool joints_inside = true;
+  // Re-estimate the rig's joints as the points their bones turn about over the sequence
+  // (joint_pivots.h), before the refinement: for an extracted skeleton only by default
+  // (a given skeleton is kept where it was put).
+  enum class JointPivots { Never, Extracted, Always };
+  JointPivots joint_pivots = JointPivots::Extracted;
+  JointPivotOptions pivots;
   // Sequences (run_rig_job): track each frame from the previous one where that aligns
   // about as well as the previous frame did (ratio x its alignment cost + margin), and
   // find every `tracking_recheck_every`-th frame on its own anyway.

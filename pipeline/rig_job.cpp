@@ -184,7 +184,9 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<Vertices> rig_joints(frames.size());
-  if (options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig) {
+  const bool write_rig_joints =
+      options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig;
+  if (write_rig_joints) {
     size_t r = 0;
     for (size_t k = 0; k < frames.size() && r < rig.frames.size(); ++k) {
       if (!frames[k]->ok() || frames[k]->global.empty()) continue;
@@ -195,7 +197,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
       ++r;
     }
   }
-  const auto skeletons = skeletons_json(*source, frames, &rig_joints);
+  const auto skeletons =
+      skeletons_json(*source, frames, &rig_joints, write_rig_joints ? &rig.skeleton : nullptr);
   auto report = report_json(*source, frames, options, wall, fit_history);
   {
     // Figures of the skeletons as written: bone-length variation and inside rate.

@@ -16,12 +16,15 @@ nlohmann::json rows_json(const Vertices& P) {
 
 }  // namespace
 
-nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
-                              const std::vector<Vertices>* positions) {
+nlohmann::json skeletons_json(const SourceResult& source,
+                              const std::vector<std::shared_ptr<const FrameResult>>& frames,
+                              const std::vector<Vertices>* positions, const Skeleton* rest) {
   nlohmann::ordered_json j;
   auto& joints = j["joints"] = nlohmann::ordered_json::array();
   for (const auto& joint : source.skeleton.joints) joints.push_back({{"name", joint.name}, {"parent", joint.parent}});
-  j["source"] = rows_json(source.skeleton.positions());
+  j["source"] =
+      rows_json(rest && rest->size() == source.skeleton.size() ? rest->positions()
+                                                               : source.skeleton.positions());
   j["source_file"] = source.file;
   auto& list = j["frames"] = nlohmann::ordered_json::array();
   for (size_t k = 0; k < frames.size(); ++k) {

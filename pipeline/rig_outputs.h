@@ -15,9 +15,13 @@ namespace bsc {
 //  "frames": [{"file": path, "positions": [[x,y,z], ...]}, ...]} in input order, one entry
 // per frame that was processed.
 // `positions` (optional, one entry per frame, empty for skipped ones) replaces each
-// frame's transferred joints, e.g. with the rig's articulated joints.
-nlohmann::json skeletons_json(const SourceResult& source, const std::vector<std::shared_ptr<const FrameResult>>& frames,
-                              const std::vector<Vertices>* positions = nullptr);
+// frame's transferred joints, e.g. with the rig's articulated joints; `rest` (optional)
+// then gives the "source" positions: the rig's own rest joints, which its pivot estimate
+// may have moved from the source skeleton's (job.h JointPivots).
+nlohmann::json skeletons_json(const SourceResult& source,
+                              const std::vector<std::shared_ptr<const FrameResult>>& frames,
+                              const std::vector<Vertices>* positions = nullptr,
+                              const Skeleton* rest = nullptr);
 
 struct SkeletonSequence {
   std::vector<std::string> names;

@@ -259,6 +259,22 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
       std::vector<std::vector<Eigen::Matrix3d>> R(T, std::vector<Eigen::Matrix3d>(J));
       for (int t = 0; t < T; ++t)
         for (int j = 0; j < J; ++j) R[t][j] = frames[t].global[j].rotation.toRotationMatrix();
+      // Frames the current rig fits far worse than the typical one (a wrong map) count
+      // less, so that they do not bend every vertex's weights towards their error.
+      std::vector<double> frame_weight(T, 1.0);
+      if (options.outlier_frame_ratio > 0 && T >= 3) {
+        std::vector<double> residual(T);
+        parallel_for(T, options.threads, [&](int t) {
+          const Vertices x = skin(V, skeleton, weights, frames[t].global);
+          residual[t] =
+              std::sqrt((x - fit_targets[t]).squaredNorm() / std::max<Eigen::Index>(1, x.rows()));
+        });
+        std::vector<double> sorted = residual;
+        std::nth_element(sorted.begin(), sorted.begin() + T / 2, sorted.end());
+        const double limit = options.outlier_frame_ratio * sorted[T / 2];
+        for (int t = 0; t < T; ++t)
+          if (residual[t] > limit && limit > 0) frame_weight[t] = std::pow(limit / residual[t], 2);
+      }
       parallel_for(n, options.threads, [&](int i) {
         std::vector<int> cand;
         for (int k = 0; k < kMaxInfluences; ++k)
@@ -280,10 +296,12 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
           for (int m = 0; m < c; ++m) {
             const int j = cand[m];
             A.block<3, 1>(3 * t, m) =
-                R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
-                frames[t].global[j].translation;
+                std::sqrt(frame_weight[t]) *
+                (R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
+                 frames[t].global[j].translation);
           }
-        for (int t = 0; t < T; ++t) b.segment<3>(3 * t) = fit_targets[t].row(i).transpose();
+        for (int t = 0; t < T; ++t)
+          b.segment<3>(3 * t) = std::sqrt(frame_weight[t]) * fit_targets[t].row(i).transpose();
         // Prior rows: scale so that `prior` is relative to one frame's typical magnitude.
         const double scale =
             prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));

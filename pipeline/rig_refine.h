@@ -25,6 +25,11 @@ struct RigRefineOptions {
   // the data term of one frame: keeps weights smooth where the data is noisy.
   double weight_prior = 0.05;
   bool refine_weights = true;
+  // In the weight fit, a frame whose residual exceeds this many times the median frame's
+  // counts with weight (limit / residual)^2 (0: every frame alike). Crane as half its
+  // points (runs of frames with a wrong left/right choice): skinning RMSE 2.63 -> 2.59 %;
+  // on the meshes no frame exceeds it.
+  double outlier_frame_ratio = 2.0;
   // Articulated skeleton: every joint but the root stays where its parent's transform
   // carries its bind position, so bones keep their length in every frame (a skeleton an
   // animator can use); only rotations are fitted for them. Off: every joint is a free

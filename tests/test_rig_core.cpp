@@ -8,10 +8,11 @@
 #include <random>
 
 #include "bone_transforms.h"
+#include "joint_pivots.h"
 #include "joints_inside.h"
 #include "procrustes.h"
-#include "rig_refine.h"
 #include "rig.h"
+#include "rig_refine.h"
 #include "skinning.h"
 #include "test_support.h"
 #include "transfer.h"
@@ -243,6 +244,54 @@ TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
   for (int i = 0; i < weights.num_vertices(); ++i) EXPECT_NEAR(weights.weights.row(i).sum(), 1.0, 1e-9);
 }
 
+// Two of eight frames with wrong targets (a failed map): counted less in the weight fit,
+// they bend the fitted weights away from the truth less.
+TEST(RigRefine, FramesWithWrongTargetsAreOutweighedInTheWeightFit) {
+  const Arm arm = make_arm();
+  const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
+  const Rig truth = smooth_arm_rig(arm, region);
+  const int n = arm.mesh.num_vertices();
+  std::mt19937 rng(8);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  std::vector<RigFitFrame> frames;
+  for (int t = 0; t < 8; ++t) {
+    std::vector<RigidTransform> g(3);
+    for (int j = 0; j < 3; ++j) g[j].translation = arm.skeleton.joints[j].position;
+    const Eigen::Matrix3d bend = axis_angle(12.0 * t, {0, 0, 1}) * axis_angle(8.0 * t, {0, 1, 0});
+    g[1].rotation = Eigen::Quaterniond(bend);
+    g[2].rotation = g[1].rotation;
+    g[2].translation = bend * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0);
+    RigFitFrame f;
+    f.targets = skin_vertices(truth, g);
+    if (t == 2 || t == 5)
+      for (int i = 0; i < n; ++i)
+        for (int d = 0; d < 3; ++d) f.targets(i, d) += noise(rng);
+    f.joints.resize(3, 3);
+    for (int j = 0; j < 3; ++j) f.joints.row(j) = g[j].translation.transpose();
+    f.global = g;
+    frames.push_back(f);
+  }
+  auto dense = [&](const SkinWeights& w) {
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, 3);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < kMaxInfluences; ++k) D(i, w.joints(i, k)) += w.weights(i, k);
+    return D;
+  };
+  auto weight_error = [&](double ratio) {
+    std::vector<RigFitFrame> fit = frames;
+    Eigen::MatrixXd onehot = Eigen::MatrixXd::Zero(n, 3);
+    for (int i = 0; i < n; ++i) onehot(i, region[i]) = 1;
+    SkinWeights weights = top_influences(onehot);
+    RigRefineOptions options;
+    options.iterations = 3;
+    options.outlier_frame_ratio = ratio;
+    refine_rig(arm.mesh.V, arm.skeleton, weights, fit, options);
+    return (dense(weights) - dense(truth.weights)).norm() / std::sqrt(static_cast<double>(n));
+  };
+  const double plain = weight_error(0), weighted = weight_error(2.0);
+  EXPECT_LT(weighted, 0.7 * plain) << plain << " " << weighted;
+}
+
 // Targets pushed off the surface along its normals: the closest-surface-point share pulls
 // the fit back onto the surface, found by the walk along the surface's edges or by the
 // k-d tree alike.
@@ -303,6 +352,105 @@ TEST(RigRefine, TheSurfaceShareUndoesOffSurfaceNoiseByWalkOrTree) {
   EXPECT_LT(e_walk, 0.8 * e_none) << e_none << " " << e_walk;
   EXPECT_LT(e_tree, 0.8 * e_none) << e_none << " " << e_tree;
   EXPECT_NEAR(e_walk, e_tree, 0.1 * e_none);
+}
+
+// The arm's middle joint put off its true pivot (0, 1, 0); frames turn the upper half
+// about the true pivot by `turns` (one rotation per frame), the lower half stays.
+struct PivotCase {
+  Arm arm;
+  std::vector<std::vector<RigidTransform>> frames;
+};
+PivotCase off_pivot_arm(const std::vector<Eigen::Matrix3d>& turns) {
+  PivotCase c{make_arm(), {}};
+  c.arm.skeleton.joints[1].position = Eigen::Vector3d(0.05, 1.25, 0.03);
+  c.arm.skeleton.joints[2].position = Eigen::Vector3d(0.0, 2.0, 0.0);
+  const Eigen::Vector3d pivot(0, 1, 0);
+  for (const auto& R : turns) {
+    std::vector<RigidTransform> g(3);
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d p = c.arm.skeleton.joints[j].position;
+      if (j > 0) g[j].rotation = Eigen::Quaterniond(R);
+      g[j].translation = j > 0 ? Eigen::Vector3d(R * (p - pivot) + pivot) : p;
+    }
+    c.frames.push_back(g);
+  }
+  return c;
+}
+
+TEST(JointPivots, ABallJointIsFoundWhereItsBonesTurn) {
+  std::vector<Eigen::Matrix3d> turns;
+  for (int t = 0; t < 12; ++t)
+    turns.push_back(axis_angle(8.0 * t, {0, 0, 1}) * axis_angle(25.0 * std::sin(t), {1, 0, 0}));
+  const PivotCase c = off_pivot_arm(turns);
+  const Vertices moved = estimate_joint_pivots(c.arm.skeleton, c.frames, c.arm.mesh);
+  // The prior (JointPivotOptions::relative_prior, 5 %) keeps a few per cent of the way.
+  const double offset = (c.arm.skeleton.joints[1].position - Eigen::Vector3d(0, 1, 0)).norm();
+  EXPECT_LT((moved.row(1) - Eigen::RowVector3d(0, 1, 0)).norm(), 0.08 * offset) << moved.row(1);
+  EXPECT_EQ(moved.row(0), c.arm.skeleton.positions().row(0));  // the root stays
+}
+
+TEST(JointPivots, AHingeKeepsItsPriorAlongTheAxis) {
+  std::vector<Eigen::Matrix3d> turns;
+  for (int t = 0; t < 12; ++t) turns.push_back(axis_angle(10.0 * t, {0, 0, 1}));
+  const PivotCase c = off_pivot_arm(turns);
+  const Vertices moved = estimate_joint_pivots(c.arm.skeleton, c.frames, c.arm.mesh);
+  EXPECT_LT((moved.block<1, 2>(1, 0) - Eigen::RowVector2d(0, 1)).norm(), 0.01) << moved.row(1);
+  EXPECT_NEAR(moved(1, 2), 0.03, 0.005);  // along the hinge axis the motion says nothing
+}
+
+TEST(JointPivots, FramesWithWrongTransformsAreOutweighed) {
+  std::vector<Eigen::Matrix3d> turns;
+  for (int t = 0; t < 16; ++t)
+    turns.push_back(axis_angle(8.0 * t, {0, 0, 1}) * axis_angle(25.0 * std::sin(t), {1, 0, 0}));
+  PivotCase c = off_pivot_arm(turns);
+  // Three frames whose upper bone sits 0.3 off (a wrong map there).
+  for (int t : {3, 8, 13}) c.frames[t][1].translation += Eigen::Vector3d(0.3, -0.2, 0.1);
+  JointPivotOptions plain;
+  plain.reweighting_passes = 0;
+  const double error_plain =
+      (estimate_joint_pivots(c.arm.skeleton, c.frames, c.arm.mesh, plain).row(1) -
+       Eigen::RowVector3d(0, 1, 0))
+          .norm();
+  const double error = (estimate_joint_pivots(c.arm.skeleton, c.frames, c.arm.mesh).row(1) -
+                        Eigen::RowVector3d(0, 1, 0))
+                           .norm();
+  EXPECT_LT(error, 0.5 * error_plain) << error << " " << error_plain;
+  EXPECT_LT(error, 0.03);
+}
+
+TEST(JointPivots, MovingRestJointsLeavesTheSkinnedSurfaceAlone) {
+  std::vector<Eigen::Matrix3d> turns = {axis_angle(40, {0, 0, 1}), axis_angle(-30, {1, 1, 0})};
+  PivotCase c = off_pivot_arm(turns);
+  const auto region = bone_regions(c.arm.mesh.V, c.arm.skeleton, c.arm.vertex_joint);
+  Rig rig = smooth_arm_rig(c.arm, region);
+  std::vector<Vertices> before;
+  for (const auto& g : c.frames) before.push_back(skin_vertices(rig, g));
+  const Vertices moved = estimate_joint_pivots(c.arm.skeleton, c.frames, c.arm.mesh);
+  std::vector<std::vector<RigidTransform>*> frames;
+  for (auto& g : c.frames) frames.push_back(&g);
+  move_rest_joints(rig.skeleton, frames, moved);
+  EXPECT_EQ(rig.skeleton.positions(), moved);
+  for (size_t t = 0; t < c.frames.size(); ++t)
+    EXPECT_LT((skin_vertices(rig, c.frames[t]) - before[t]).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(JointPivots, AnEstimateOutsideTheSurfaceIsNotTaken) {
+  std::vector<Eigen::Matrix3d> turns;
+  for (int t = 0; t < 12; ++t)
+    turns.push_back(axis_angle(8.0 * t, {0, 0, 1}) * axis_angle(25.0 * std::sin(t), {1, 0, 0}));
+  PivotCase c = off_pivot_arm(turns);
+  // The same motion about a pivot beside the thin arm (radius 0.15).
+  const Eigen::Vector3d outside(0.4, 1.0, 0.0);
+  for (size_t t = 0; t < turns.size(); ++t) {
+    const Eigen::Vector3d p = c.arm.skeleton.joints[1].position;
+    c.frames[t][1].translation = turns[t] * (p - outside) + outside;
+    c.frames[t][2].translation = turns[t] * (c.arm.skeleton.joints[2].position - outside) + outside;
+  }
+  const Vertices moved = estimate_joint_pivots(c.arm.skeleton, c.frames, c.arm.mesh);
+  EXPECT_EQ(moved.row(1), c.arm.skeleton.positions().row(1));
+  // Without a surface to check against, the pivot is taken (up to the largest move).
+  const Vertices free = estimate_joint_pivots(c.arm.skeleton, c.frames, Mesh{});
+  EXPECT_GT((free.row(1) - c.arm.skeleton.positions().row(1)).norm(), 0.2);
 }
 
 // A joint the articulated fit put outside moves towards its transferred position just

@@ -23,6 +23,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
     bool as_points = false;
     bool quiet = false;
     long long max_vertices = kDefaultMaxVertices;
+    std::string joint_pivots = "extracted";
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")->required();
@@ -38,6 +39,10 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--as-points", o->as_points,
                 "Read the frames as point sets (their faces dropped); frames without faces are point sets anyway");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
+  cmd->add_option("--joint-pivots", o->joint_pivots,
+                  "Move the rig's joints to the points their bones turn about over the sequence: "
+                  "never, extracted (only an extracted skeleton; default) or always")
+      ->check(CLI::IsMember({"never", "extracted", "always"}));
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
@@ -47,6 +52,9 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       options.source_skeleton_file = o->source_skeleton;
       options.load.max_vertices = o->max_vertices;
       options.frames_as_points = o->as_points;
+      options.joint_pivots = o->joint_pivots == "never"    ? JobOptions::JointPivots::Never
+                             : o->joint_pivots == "always" ? JobOptions::JointPivots::Always
+                                                           : JobOptions::JointPivots::Extracted;
       RigJobInput input;
       input.source = o->source;
       input.frames = expand_sequence(o->frames, o->keep_order);
