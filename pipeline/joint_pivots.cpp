@@ -48,6 +48,7 @@ Vertices estimate_joint_pivots(const Skeleton& skeleton,
       const double lambda =
           options.relative_prior * N.trace() / 3.0 + options.prior_per_frame * total;
       c = (N + lambda * Eigen::Matrix3d::Identity()).ldlt().solve(r + lambda * pj);
+      if (pass == options.reweighting_passes) break;
       for (int t = 0; t < used; ++t) {
         const double residual = (As[t] * c - bs[t]).norm();
         weight[t] = 1.0 / std::max(residual, floor);

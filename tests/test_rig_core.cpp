@@ -208,6 +208,16 @@ Rig smooth_arm_rig(const Arm& arm, const std::vector<int>& region) {
   return rig;
 }
 
+// The arm bent by `bend` about its middle joint: the global transforms of its three joints.
+std::vector<RigidTransform> bent_arm_pose(const Arm& arm, const Eigen::Matrix3d& bend) {
+  std::vector<RigidTransform> g(3);
+  for (int j = 0; j < 3; ++j) g[j].translation = arm.skeleton.joints[j].position;
+  g[1].rotation = Eigen::Quaterniond(bend);
+  g[2].rotation = g[1].rotation;
+  g[2].translation = bend * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0);
+  return g;
+}
+
 TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
   // Ground truth: the arm skinned with smooth weights, bent into several poses. The
   // refinement starts from one-hot weights and per-region Procrustes transforms.
@@ -217,12 +227,8 @@ TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
   std::vector<RigFitFrame> frames;
   std::vector<Vertices> truth_positions;
   for (int t = 0; t < 6; ++t) {
-    std::vector<RigidTransform> g(3);
-    for (int j = 0; j < 3; ++j) g[j].translation = arm.skeleton.joints[j].position;
-    const Eigen::Matrix3d bend = axis_angle(15.0 * t, {0, 0, 1}) * axis_angle(10.0 * t, {0, 1, 0});
-    g[1].rotation = Eigen::Quaterniond(bend);
-    g[2].rotation = g[1].rotation;
-    g[2].translation = bend * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0);
+    const auto g =
+        bent_arm_pose(arm, axis_angle(15.0 * t, {0, 0, 1}) * axis_angle(10.0 * t, {0, 1, 0}));
     truth_positions.push_back(skin_vertices(truth, g));
     RigFitFrame f;
     f.targets = truth_positions.back();
@@ -255,12 +261,8 @@ TEST(RigRefine, FramesWithWrongTargetsAreOutweighedInTheWeightFit) {
   std::normal_distribution<double> noise(0.0, 0.15);
   std::vector<RigFitFrame> frames;
   for (int t = 0; t < 8; ++t) {
-    std::vector<RigidTransform> g(3);
-    for (int j = 0; j < 3; ++j) g[j].translation = arm.skeleton.joints[j].position;
-    const Eigen::Matrix3d bend = axis_angle(12.0 * t, {0, 0, 1}) * axis_angle(8.0 * t, {0, 1, 0});
-    g[1].rotation = Eigen::Quaterniond(bend);
-    g[2].rotation = g[1].rotation;
-    g[2].translation = bend * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0);
+    const auto g =
+        bent_arm_pose(arm, axis_angle(12.0 * t, {0, 0, 1}) * axis_angle(8.0 * t, {0, 1, 0}));
     RigFitFrame f;
     f.targets = skin_vertices(truth, g);
     if (t == 2 || t == 5)
@@ -304,12 +306,7 @@ TEST(RigRefine, TheSurfaceShareUndoesOffSurfaceNoiseByWalkOrTree) {
   std::vector<Mesh> surfaces;
   std::vector<RigFitFrame> frames;
   for (int t = 0; t < 5; ++t) {
-    std::vector<RigidTransform> g(3);
-    for (int j = 0; j < 3; ++j) g[j].translation = arm.skeleton.joints[j].position;
-    const Eigen::Matrix3d bend = axis_angle(20.0 * t, {0, 0, 1});
-    g[1].rotation = Eigen::Quaterniond(bend);
-    g[2].rotation = g[1].rotation;
-    g[2].translation = bend * Eigen::Vector3d(0, 1, 0) + Eigen::Vector3d(0, 1, 0);
+    const auto g = bent_arm_pose(arm, axis_angle(20.0 * t, {0, 0, 1}));
     Mesh surface;
     surface.V = skin_vertices(truth, g);
     surface.F = arm.mesh.F;
