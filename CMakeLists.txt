@@ -36,6 +36,33 @@ set(BSC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Development data beside the checkout (tests skip when it is absent)")
 
 add_compile_options(-Wall -Wextra)
+# x86-64-v3 (AVX2, FMA, BMI2): Eigen's dense kernels run 4 doubles wide with fused
+# multiply-adds. Crane, 100 eigenpairs (bench BM_Spectrum): 10k vertices 0.88 -> 0.65 s,
+# 160k 33 -> 24 s with Lanczos, 18 s with the block solver, which needs them to pay off.
+# AUTO builds for it when the building machine runs such code (the binaries are then for
+# machines like it); OFF builds for every x86-64.
+set(BSC_X86_64_V3 AUTO CACHE STRING "Build for x86-64-v3 (AVX2, FMA, BMI2): AUTO | ON | OFF")
+if(BSC_X86_64_V3 STREQUAL "AUTO")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
+    check_cxx_source_runs([=[
+      int main() {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+               __builtin_cpu_supports("bmi2") ? 0 : 1;
+      }]=] BSC_HOST_RUNS_X86_64_V3)
+    unset(CMAKE_REQUIRED_FLAGS)
+  endif()
+  set(BSC_USE_X86_64_V3 ${BSC_HOST_RUNS_X86_64_V3})
+else()
+  set(BSC_USE_X86_64_V3 ${BSC_X86_64_V3})
+endif()
+if(BSC_USE_X86_64_V3)
+  # Every target alike: Eigen's types must have one layout across the project.
+  add_compile_options(-march=x86-64-v3)
+  message(STATUS "Building for x86-64-v3 (AVX2, FMA)")
+endif()
 if(BSC_SANITIZE)
   add_compile_options(-fsanitize=${BSC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${BSC_SANITIZE})

@@ -135,16 +135,23 @@ void BM_Spectrum(benchmark::State& state) {
   bsc::Spectrum s;
   bsc::SpectrumOptions so;
   so.completeness_rounds = static_cast<int>(state.range(2));
+  so.solver = static_cast<bsc::EigenSolver>(state.range(3));
   for (auto _ : state) {
     s = bsc::laplace_spectrum(ops, static_cast<int>(state.range(1)), so);
     benchmark::DoNotOptimize(s.values.data());
   }
   state.counters["restarts"] = s.restarts;
   state.counters["solves"] = s.solves;
+  state.counters["block"] = s.block;
 }
-// Arg 2: completeness-check rounds (8 is the default, 0 skips the check).
-BENCHMARK(BM_Spectrum)->ArgsProduct({{0, 1, 2, 3}, {100}, {8}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Spectrum)->ArgsProduct({{1}, {30, 50, 100}, {0, 8}})->Unit(benchmark::kMillisecond);
+// Arg 2: completeness-check rounds (8 is the default, 0 skips the check). Arg 3: solver
+// (0 auto, 1 Spectra's Lanczos, 2 block Lanczos).
+BENCHMARK(BM_Spectrum)
+    ->ArgsProduct({{0, 1, 2, 3}, {100}, {8}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Spectrum)
+    ->ArgsProduct({{1}, {30, 50, 100}, {0, 8}, {0}})
+    ->Unit(benchmark::kMillisecond);
 
 // 100 eigenpairs with the factorisation's fill-reducing ordering forced. Arg 1: ordering
 // (0 AMD, 1 METIS, 2 CHOLMOD's default); counts the factor's non-zeros.

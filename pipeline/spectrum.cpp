@@ -136,6 +136,112 @@ DeflatedResult deflated_pairs(const ShiftInvertOp& op, const Eigen::MatrixXd& Q,
   return r;
 }
 
+// The k dominant pairs of the shift-invert operator by block Lanczos with thick restarts
+// (block Krylov-Schur), as Laplacian eigenvalues (ascending) and vectors orthonormal in
+// the symmetric form. The basis V keeps A V = V H + F E' (H = V' A V, F orthogonal to V,
+// E' selecting the last block), so a Ritz pair (theta, y) of H has the residual norm
+// |F y_last| from a b x b Gram matrix; a restart keeps the leading Ritz vectors, for
+// which the relation holds with E' y_last in place of E'.
+struct BlockResult {
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+  int restarts = 0, solves = 0;
+};
+BlockResult block_pairs(const SparseCholesky& factor, const Eigen::VectorXd& sqrt_mass, int k,
+                        double shift, const SpectrumOptions& options) {
+  const Eigen::Index n = sqrt_mass.size();
+  const int b = std::max(1, options.block_size);
+  const int requested = options.ncv > k ? options.ncv : 2 * k + 1;
+  // Whole blocks, room for k pairs plus two blocks, and never more columns than rows.
+  int m_max = std::max((requested + b - 1) / b * b, (k + 2 * b + b - 1) / b * b);
+  m_max = std::min<int>(m_max, static_cast<int>(n / b * b) - b);
+  if (m_max < k + 2 * b) throw std::invalid_argument("block_pairs: mesh too small");
+  const int keep = std::min(m_max - 2 * b, k + std::max(b, (m_max - k) / 5));
+  // Convergence is tested when the basis is full and every few blocks once it could be.
+  constexpr int kCheckEvery = 4;
+
+  Eigen::MatrixXd V(n, m_max + b);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m_max + b, m_max + b);
+  Eigen::MatrixXd F(n, b), W(n, b), scaled(n, b);
+  std::uint64_t state = 0x2545F4914F6CDD1Dull;  // deterministic start block
+  for (Eigen::Index j = 0; j < b; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      F(i, j) = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+    }
+  // Orthonormal columns spanning X; a (numerically) rank-deficient X gets its missing
+  // directions from a Householder basis.
+  auto orthonormalise = [&](Eigen::MatrixXd& X) {
+    const Eigen::MatrixXd G = X.transpose() * X;
+    const Eigen::LLT<Eigen::MatrixXd> llt(G);
+    const double floor = 1e-7 * std::sqrt(std::max(G.diagonal().maxCoeff(), 1e-300));
+    if (llt.info() == Eigen::Success &&
+        Eigen::MatrixXd(llt.matrixL()).diagonal().minCoeff() > floor) {
+      X = llt.matrixU().solve<Eigen::OnTheRight>(X);
+      return true;
+    }
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(X);
+    X = qr.householderQ() * Eigen::MatrixXd::Identity(n, X.cols());
+    return false;
+  };
+  BlockResult r;
+  int m = 0, since_check = 0;
+  while (true) {
+    // The next block: the residual block, orthonormalised and orthogonalised again
+    // against the basis (a small residual loses orthogonality relative to its size).
+    for (int pass = 0; pass < 3; ++pass) {
+      const bool clean = orthonormalise(F);
+      if (m > 0) F.noalias() -= V.leftCols(m) * (V.leftCols(m).transpose() * F);
+      if (orthonormalise(F) && clean) break;
+    }
+    V.middleCols(m, b) = F;
+    m += b;
+    // W = A V_last: one solve with b right-hand sides.
+    scaled = sqrt_mass.asDiagonal() * V.middleCols(m - b, b);
+    factor.solve(scaled.data(), W.data(), b);
+    W = sqrt_mass.asDiagonal() * W;
+    r.solves += b;
+    // H's new column block, and the residual block F = W - V C.
+    Eigen::MatrixXd C = V.leftCols(m).transpose() * W;
+    W.noalias() -= V.leftCols(m) * C;
+    H.block(0, m - b, m - b, b) = C.topRows(m - b);
+    H.block(m - b, 0, b, m - b) = C.topRows(m - b).transpose();
+    H.block(m - b, m - b, b, b) = 0.5 * (C.bottomRows(b) + C.bottomRows(b).transpose());
+    F = W;
+    ++since_check;
+    const bool full = m + b > m_max;
+    if (!full && !(m >= k + b && since_check >= kCheckEvery)) continue;
+    since_check = 0;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H.topLeftCorner(m, m));
+    if (eig.info() != Eigen::Success) throw std::runtime_error("block_pairs: Ritz solve failed");
+    const Eigen::VectorXd theta = eig.eigenvalues().reverse();  // descending
+    const Eigen::MatrixXd Y = eig.eigenvectors().rowwise().reverse();
+    const Eigen::MatrixXd FtF = F.transpose() * F;
+    int converged = 0;
+    for (; converged < k; ++converged) {
+      const Eigen::VectorXd y_last = Y.col(converged).tail(b);
+      const double residual = std::sqrt(std::max(0.0, y_last.dot(FtF * y_last)));
+      if (!(residual <= options.tolerance * std::abs(theta[converged]))) break;
+    }
+    if (converged == k) {
+      r.vectors = V.leftCols(m) * Y.leftCols(k);
+      r.values = (1.0 / theta.head(k).array() - shift).matrix();
+      return r;
+    }
+    if (!full) continue;
+    if (r.restarts >= options.max_restarts)
+      throw std::runtime_error("laplace_spectrum: block Lanczos did not converge for " +
+                               std::to_string(k) + " eigenpairs (basis " + std::to_string(m_max) +
+                               ")");
+    const Eigen::MatrixXd kept = V.leftCols(m) * Y.leftCols(keep);
+    V.leftCols(keep) = kept;
+    H.setZero();
+    H.diagonal().head(keep) = theta.head(keep);
+    m = keep;
+    ++r.restarts;
+  }
+}
+
 Spectrum dense_spectrum(const SparseMatrix& L, const Eigen::VectorXd& mass, int k) {
   const Eigen::VectorXd inv_sqrt = mass.cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd A = inv_sqrt.asDiagonal() * Eigen::MatrixXd(L) * inv_sqrt.asDiagonal();
@@ -170,18 +276,32 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   ShiftInvertOp op(ops.shifted, sqrt_mass);
   const int ncv = options.ncv > k ? std::min<int>(options.ncv, static_cast<int>(n))
                                   : std::min<int>(static_cast<int>(n), 2 * k + 1);
-  Spectra::SymEigsShiftSolver<ShiftInvertOp> eigs(op, k, ncv, -ops.shift);
-  // A fixed start vector keeps results reproducible (Spectra's default is also seeded).
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance,
-               Spectra::SortRule::SmallestAlge);
-  if (eigs.info() != Spectra::CompInfo::Successful)
-    throw std::runtime_error("laplace_spectrum: Lanczos did not converge for " + std::to_string(k) +
-                             " eigenpairs (ncv " + std::to_string(ncv) + ")");
-  Eigen::VectorXd values = eigs.eigenvalues();
-  Eigen::MatrixXd vectors = eigs.eigenvectors();  // orthonormal in the symmetric form
-  int restarts = static_cast<int>(eigs.num_iterations());
-  int solves = static_cast<int>(eigs.num_operations());
+  const bool block = options.solver == EigenSolver::Block ||
+                     (options.solver == EigenSolver::Auto && n >= options.block_from_vertices);
+  const int b = std::max(1, options.block_size);
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;  // orthonormal in the symmetric form
+  int restarts = 0, solves = 0;
+  if (block && k + 3 * b <= n) {
+    BlockResult r = block_pairs(ops.shifted, sqrt_mass, k, ops.shift, options);
+    values = std::move(r.values);
+    vectors = std::move(r.vectors);
+    restarts = r.restarts;
+    solves = r.solves;
+  } else {
+    Spectra::SymEigsShiftSolver<ShiftInvertOp> eigs(op, k, ncv, -ops.shift);
+    // A fixed start vector keeps results reproducible (Spectra's default is also seeded).
+    eigs.init();
+    eigs.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance,
+                 Spectra::SortRule::SmallestAlge);
+    if (eigs.info() != Spectra::CompInfo::Successful)
+      throw std::runtime_error("laplace_spectrum: Lanczos did not converge for " +
+                               std::to_string(k) + " eigenpairs (ncv " + std::to_string(ncv) + ")");
+    values = eigs.eigenvalues();
+    vectors = eigs.eigenvectors();
+    restarts = static_cast<int>(eigs.num_iterations());
+    solves = static_cast<int>(eigs.num_operations());
+  }
 
   // Single-vector Lanczos finds one vector per exactly repeated eigenvalue (in exact
   // arithmetic) and may end with the next cluster's value in place of a missing copy; a
@@ -234,6 +354,7 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   s.vectors.array().colwise() /= sqrt_mass.array();
   s.restarts = restarts;
   s.solves = solves;
+  s.block = block && k + 3 * b <= n;
   for (Eigen::Index i = 1; i < s.values.size(); ++i)
     if (s.values[i] < s.values[i - 1])
       throw std::logic_error("laplace_spectrum: unsorted eigenvalues");

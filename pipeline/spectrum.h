@@ -1,14 +1,36 @@
 #pragma once
 // The first eigenpairs of the Laplace-Beltrami operator: L phi = lambda M phi with the
-// cotangent L and the lumped (diagonal) M, by shift-invert Lanczos (Spectra) on the
-// symmetric form M^-1/2 L M^-1/2 with the factorisation of L + eps M (operators.h).
+// cotangent L and the lumped (diagonal) M, by shift-invert Lanczos on the symmetric form
+// M^-1/2 L M^-1/2 with the factorisation of L + eps M (operators.h): Spectra's
+// single-vector Krylov-Schur, or a block Krylov-Schur of our own for large meshes.
 #include "operators.h"
 
 namespace bsc {
 
+enum class EigenSolver {
+  // Block above `block_from_vertices`, Spectra below.
+  Auto,
+  // Spectra's single-vector Lanczos (Krylov-Schur restarts): each step orthogonalises one
+  // vector against the whole basis, a matrix-vector product that reads the basis from
+  // memory once per vector.
+  Lanczos,
+  // Block Lanczos with thick restarts (block Krylov-Schur): `block_size` vectors per step,
+  // one multi-right-hand-side solve and matrix-matrix products, which read the basis once
+  // per block. More solves than single-vector Lanczos (about 1.1-1.4x), less memory traffic.
+  Block,
+};
+
 struct SpectrumOptions {
+  EigenSolver solver = EigenSolver::Auto;
+  // Auto picks the block solver from this many vertices on. Crane, 100 eigenpairs, built
+  // for x86-64-v3 (AVX2, FMA): 10k vertices Lanczos 0.65 s / block 0.77 s; 40k 4.0 / 3.5 s;
+  // 160k 23.5 / 17.8 s (the basis no longer fits the caches, and the block products keep
+  // their speed where Lanczos' matrix-vector products do not).
+  int block_from_vertices = 25000;
+  int block_size = 4;
   // Krylov subspace dimension; 0 picks min(n, 2k + 1) (measured fastest at k = 100,
-  // 10k vertices: larger spaces cost more per restart than the restarts they save).
+  // 10k vertices: larger spaces cost more per restart than the restarts they save). The
+  // block solver rounds it up to whole blocks.
   int ncv = 0;
   // Spectra's convergence test: residual < tolerance * |Ritz value| of the transformed
   // problem. 1e-8 gives eigenvalues to ~1e-10 relative and vectors to ~1e-6, far below the
@@ -30,9 +52,11 @@ struct Spectrum {
   Eigen::VectorXd values;   // ascending; values[0] ~ 0 (the constant) on a connected mesh
   Eigen::MatrixXd vectors;  // n x k, column i the eigenvector of values[i]; M-orthonormal
   int size() const { return static_cast<int>(values.size()); }
-  // How the solve went (0 for the dense path): Lanczos restarts, operator applications.
+  // How the solve went (0 for the dense path): restarts, operator applications (one per
+  // right-hand side), and whether the block solver ran.
   int restarts = 0;
   int solves = 0;
+  bool block = false;
 };
 
 // The k smallest eigenpairs. k is clamped to the vertex count. Throws std::runtime_error

@@ -58,6 +58,56 @@ TEST(Spectrum, LanczosAgreesWithTheDenseSolver) {
   for (int i = 0; i < 40; ++i) EXPECT_NEAR(a.values[i], b.values[i], 1e-8 * (1 + a.values[i])) << i;
 }
 
+// The block solver (chosen by Auto on large meshes) against the sphere's exact spectrum,
+// with its multiplicities, and against Spectra's single-vector Lanczos.
+TEST(Spectrum, BlockSolverFindsTheSphereSpectrumAndAgreesWithLanczos) {
+  const Mesh s = test::icosphere(5);
+  const MeshOperators ops = mesh_operators(s.V, s.F);
+  const int lmax = 6, k = (lmax + 1) * (lmax + 1);
+  SpectrumOptions block, lanczos;
+  block.solver = EigenSolver::Block;
+  lanczos.solver = EigenSolver::Lanczos;
+  const Spectrum a = laplace_spectrum(ops, k, block);
+  const Spectrum b = laplace_spectrum(ops, k, lanczos);
+  EXPECT_TRUE(a.block);
+  EXPECT_FALSE(b.block);
+  ASSERT_EQ(a.size(), k);
+  EXPECT_NEAR(a.values[0], 0.0, 1e-8);
+  int i = 1;
+  for (int l = 1; l <= lmax; ++l)
+    for (int m = 0; m < 2 * l + 1; ++m, ++i)
+      EXPECT_NEAR(a.values[i], l * (l + 1.0), 0.01 * l * (l + 1.0)) << "l = " << l;
+  for (int j = 0; j < k; ++j) EXPECT_NEAR(a.values[j], b.values[j], 1e-8 * (1 + b.values[j])) << j;
+  const Eigen::MatrixXd gram = a.vectors.transpose() * ops.mass.asDiagonal() * a.vectors;
+  EXPECT_LT((gram - Eigen::MatrixXd::Identity(k, k)).cwiseAbs().maxCoeff(), 1e-8);
+  const Eigen::MatrixXd residual =
+      ops.L * a.vectors - ops.mass.asDiagonal() * a.vectors * a.values.asDiagonal();
+  const Eigen::MatrixXd scale = ops.mass.asDiagonal() * a.vectors;
+  for (int j = 1; j < k; ++j)
+    EXPECT_LT(residual.col(j).norm(), 1e-6 * a.values[j] * scale.col(j).norm()) << j;
+}
+
+// A small mesh with degenerate pairs, every block size from 1 up: the same eigenvalues
+// as the dense solver.
+TEST(Spectrum, BlockSolverAgreesWithTheDenseSolverForEveryBlockSize) {
+  const Mesh t = test::torus(24, 16, 1.0, 0.3);  // 384 vertices
+  SpectrumOptions dense;
+  dense.dense_below = 100000;
+  const Spectrum a = laplace_spectrum(t.V, t.F, 40, dense);
+  for (int size : {1, 3, 4, 8}) {
+    SpectrumOptions block;
+    block.dense_below = 0;
+    block.solver = EigenSolver::Block;
+    block.block_size = size;
+    const Spectrum b = laplace_spectrum(t.V, t.F, 40, block);
+    ASSERT_EQ(b.size(), 40);
+    EXPECT_TRUE(b.block);
+    for (int i = 0; i < 40; ++i)
+      EXPECT_NEAR(a.values[i], b.values[i], 1e-8 * (1 + a.values[i]))
+          << "block " << size << ", " << i;
+  }
+}
+
 TEST(Spectrum, ScalesAsOneOverLengthSquared) {
   const Mesh s = test::capsule(2.0, 0.4, 24, 24);
   Vertices scaled = 3.0 * s.V;
