@@ -63,6 +63,9 @@ struct JobOptions {
   enum class JointPivots { Never, Extracted, Always };
   JointPivots joint_pivots = JointPivots::Extracted;
   JointPivotOptions pivots;
+  // After the pivots moved the joints, bone regions and diffusion weights are derived again
+  // from the moved skeleton (the refinement then starts from and is pulled towards them).
+  bool reweight_after_pivots = true;
   // Sequences (run_rig_job): track each frame from the previous one where that aligns
   // about as well as the previous frame did (ratio x its alignment cost + margin), and
   // find every `tracking_recheck_every`-th frame on its own anyway.

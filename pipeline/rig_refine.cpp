@@ -85,6 +85,228 @@ Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
   return x;
 }
 
+// Transforms of one frame, bone by bone, each fitted to what the other bones leave
+// unexplained (SSDR); an articulated bone turns about where its parent carries its joint,
+// fitted to its own vertices only.
+void fit_bones_one_by_one(const Vertices& V, const Skeleton& skeleton, const SkinWeights& weights,
+                          const Vertices& targets, RigFitFrame& frame,
+                          const std::vector<int>& order,
+                          const std::vector<std::vector<int>>& children,
+                          const RigRefineOptions& options) {
+  const int n = static_cast<int>(V.rows());
+  auto& g = frame.global;
+  Vertices current = skin(V, skeleton, weights, g);
+  for (int j : order) {
+    // Vertices influenced by j, their weight and residual target for bone j alone.
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+    double total = 0;
+    struct Term {
+      int i;
+      double w;
+      Eigen::Vector3d a, b;
+    };
+    std::vector<Term> terms;
+    const Eigen::Matrix3d Rj = g[j].rotation.toRotationMatrix();
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < kMaxInfluences; ++k) {
+        if (weights.joints(i, k) != j || weights.weights(i, k) <= 0) continue;
+        const double w = weights.weights(i, k);
+        const Eigen::Vector3d a = V.row(i).transpose() - skeleton.joints[j].position;
+        const Eigen::Vector3d own = w * (Rj * a + g[j].translation);
+        // Target for w * G_j(a): the frame target minus the other bones' share.
+        const Eigen::Vector3d rest = current.row(i).transpose() - own;
+        const Eigen::Vector3d b = (targets.row(i).transpose() - rest) / w;
+        terms.push_back({i, w * w, a, b});
+        ca += w * w * a;
+        cb += w * w * b;
+        total += w * w;
+      }
+    }
+    const int parent = skeleton.joints[j].parent;
+    RigidTransform updated = g[j];
+    if (options.rigid_bones && parent >= 0) {
+      // The joint stays where its parent's bone carries it (bone lengths constant);
+      // only the rotation about it is fitted.
+      const Eigen::Vector3d q =
+          g[parent].rotation * (skeleton.joints[j].position - skeleton.joints[parent].position) +
+          g[parent].translation;
+      // The bone should also point at its children's transferred positions: they keep
+      // the articulated joints following the (well-centred) transfer.
+      const double pivot = options.joint_pivot_weight * std::max(total, 1.0);
+      for (int c : children[j])
+        H += pivot * (skeleton.joints[c].position - skeleton.joints[j].position) *
+             (frame.joints.row(c).transpose() - q).transpose();
+      if ((terms.size() >= 3 && total > 0) || !children[j].empty()) {
+        for (const auto& term : terms) H += term.w * term.a * (term.b - q).transpose();
+        updated.rotation = Eigen::Quaterniond(rotation_from_covariance(H)).normalized();
+      } else {
+        updated.rotation = g[parent].rotation;
+      }
+      updated.translation = q;
+    } else {
+      if (terms.size() < 3 || total <= 0) continue;
+      // The joint's own position as one more weighted correspondence.
+      const double pivot = options.joint_pivot_weight * total;
+      const Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = frame.joints.row(j).transpose();
+      ca = (ca + pivot * pa) / (total + pivot);
+      cb = (cb + pivot * pb) / (total + pivot);
+      for (const auto& term : terms) H += term.w * (term.a - ca) * (term.b - cb).transpose();
+      H += pivot * (pa - ca) * (pb - cb).transpose();
+      const Eigen::Matrix3d R = rotation_from_covariance(H);
+      updated.rotation = Eigen::Quaterniond(R).normalized();
+      updated.translation = cb - R * ca;
+    }
+    const Eigen::Matrix3d R = updated.rotation.toRotationMatrix();
+    // Keep `current` in step with the new transform of j.
+    for (const auto& term : terms) {
+      const double w = std::sqrt(term.w);
+      current.row(term.i) +=
+          (w * (R * term.a + updated.translation - (Rj * term.a + g[j].translation))).transpose();
+    }
+    g[j] = updated;
+  }
+}
+
+// Transforms of one articulated frame by block-coordinate descent: in topological order,
+// each joint's whole subtree turns rigidly about the joint (the root: moves rigidly), by
+// the rotation that best fits every vertex the subtree drives, its own share and its
+// descendants' alike. Fitting a bone to its own vertices alone ignores that turning it
+// moves its children, so that fit is not a descent of the skinning error.
+void fit_articulated_frame(const Vertices& V, const Skeleton& skeleton, const SkinWeights& weights,
+                           const Vertices& targets, RigFitFrame& frame,
+                           const std::vector<std::vector<int>>& subtree_vertices,
+                           const std::vector<std::vector<char>>& in_subtree,
+                           const std::vector<int>& order, double pivot_weight) {
+  const int n = static_cast<int>(V.rows()), J = skeleton.size();
+  auto& g = frame.global;
+  std::vector<Eigen::Matrix3d> R(J);
+  for (int j = 0; j < J; ++j) R[j] = g[j].rotation.toRotationMatrix();
+  Vertices current = skin(V, skeleton, weights, g);
+  // The tie of each joint to its transferred position, one weight per joint for every
+  // step (so that each step lowers one objective): the pivot weight times the vertex
+  // weight of the bone that carries the joint (its parent's; the root's own).
+  Eigen::VectorXd bone_total = Eigen::VectorXd::Zero(J);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < kMaxInfluences; ++k)
+      if (weights.weights(i, k) > 0)
+        bone_total[weights.joints(i, k)] += weights.weights(i, k) * weights.weights(i, k);
+  Eigen::VectorXd tie(J);
+  for (int c = 0; c < J; ++c) {
+    const int carrier = skeleton.joints[c].parent >= 0 ? skeleton.joints[c].parent : c;
+    tie[c] = pivot_weight * std::max(bone_total[carrier], 1.0);
+  }
+  // Per vertex: the part of its skinned position its subtree drives, and that share.
+  Vertices driven(n, 3);
+  Eigen::VectorXd share(n);
+  for (int j : order) {
+    const auto& sub = in_subtree[j];
+    const int parent = skeleton.joints[j].parent;
+    for (int i : subtree_vertices[j]) {
+      Eigen::Vector3d x = Eigen::Vector3d::Zero();
+      double sigma = 0;
+      for (int k = 0; k < kMaxInfluences; ++k) {
+        const double w = weights.weights(i, k);
+        const int b = weights.joints(i, k);
+        if (w <= 0 || !sub[b]) continue;
+        x += w * (R[b] * (V.row(i).transpose() - skeleton.joints[b].position) + g[b].translation);
+        sigma += w;
+      }
+      driven.row(i) = x.transpose();
+      share[i] = sigma;
+    }
+    const Eigen::Vector3d from = g[j].translation;
+    // Minimise sum |dR (u_i) + share_i (to) - (target_i - rest_i)|^2 over the rotation dR
+    // (and, for the root, the new joint position `to`), with u_i = driven_i - share_i from.
+    Eigen::Vector3d to = from;
+    if (parent >= 0)
+      to = R[parent] * (skeleton.joints[j].position - skeleton.joints[parent].position) +
+           g[parent].translation;
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    int count = 0;
+    if (parent >= 0) {
+      for (int i : subtree_vertices[j]) {
+        if (share[i] <= 0) continue;
+        const Eigen::Vector3d u = driven.row(i).transpose() - share[i] * from;
+        const Eigen::Vector3d rest = current.row(i).transpose() - driven.row(i).transpose();
+        const Eigen::Vector3d v = targets.row(i).transpose() - rest - share[i] * to;
+        H += u * v.transpose();
+        ++count;
+      }
+      for (int c = 0; c < J; ++c)
+        if (sub[c] && c != j)
+          H += tie[c] * (g[c].translation - from) *
+               (frame.joints.row(c).transpose() - to).transpose();
+    } else {
+      // The root: a rigid motion of the whole skeleton (weighted centroids first).
+      Eigen::Vector3d cu = Eigen::Vector3d::Zero(), cv = Eigen::Vector3d::Zero();
+      double total = 0;
+      auto add = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v, double w) {
+        cu += w * u;
+        cv += w * v;
+        total += w;
+      };
+      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+      std::vector<double> pair_weight;
+      for (int i : subtree_vertices[j]) {
+        if (share[i] <= 0) continue;
+        const Eigen::Vector3d rest = current.row(i).transpose() - driven.row(i).transpose();
+        // share_i = 1 for a vertex the root's subtree (everything) drives alone.
+        const Eigen::Vector3d u = driven.row(i).transpose() / share[i];
+        const Eigen::Vector3d v = (targets.row(i).transpose() - rest) / share[i];
+        pairs.emplace_back(u, v);
+        pair_weight.push_back(share[i] * share[i]);
+        ++count;
+      }
+      pairs.emplace_back(g[j].translation, frame.joints.row(j).transpose());
+      pair_weight.push_back(tie[j]);
+      for (int c = 0; c < J; ++c)
+        if (c != j) {
+          pairs.emplace_back(g[c].translation, frame.joints.row(c).transpose());
+          pair_weight.push_back(tie[c]);
+        }
+      for (size_t p = 0; p < pairs.size(); ++p)
+        add(pairs[p].first, pairs[p].second, pair_weight[p]);
+      cu /= total;
+      cv /= total;
+      for (size_t p = 0; p < pairs.size(); ++p)
+        H += pair_weight[p] * (pairs[p].first - cu) * (pairs[p].second - cv).transpose();
+      const Eigen::Matrix3d dR = rotation_from_covariance(H);
+      const Eigen::Vector3d d = cv - dR * cu;
+      for (int b = 0; b < J; ++b) {
+        if (!sub[b]) continue;
+        R[b] = dR * R[b];
+        g[b].rotation = Eigen::Quaterniond(R[b]).normalized();
+        g[b].translation = dR * g[b].translation + d;
+      }
+      for (int i : subtree_vertices[j])
+        if (share[i] > 0)
+          current.row(i) +=
+              (dR * driven.row(i).transpose() + share[i] * d - driven.row(i).transpose())
+                  .transpose();
+      continue;
+    }
+    bool has_descendants = false;
+    for (int c = 0; c < J; ++c) has_descendants = has_descendants || (sub[c] && c != j);
+    Eigen::Matrix3d dR;
+    if (count >= 3 || has_descendants)
+      dR = rotation_from_covariance(H);
+    else
+      dR = R[parent] * R[j].transpose();  // too few vertices: turn with the parent
+    for (int b = 0; b < J; ++b) {
+      if (!sub[b]) continue;
+      R[b] = dR * R[b];
+      g[b].rotation = Eigen::Quaterniond(R[b]).normalized();
+      g[b].translation = dR * (g[b].translation - from) + to;
+    }
+    for (int i : subtree_vertices[j])
+      if (share[i] > 0)
+        current.row(i) += (dR * (driven.row(i).transpose() - share[i] * from) + share[i] * to -
+                           driven.row(i).transpose())
+                              .transpose();
+  }
+}
+
 }  // namespace
 
 std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, SkinWeights& weights,
@@ -100,6 +322,10 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   const SkinWeights initial = weights;
   const auto order = skeleton.topological_order();
   const auto children = skeleton.children();
+  // in_subtree[j][k]: joint k is j or one of its descendants.
+  std::vector<std::vector<char>> in_subtree(J, std::vector<char>(J, 0));
+  for (int k = 0; k < J; ++k)
+    for (int a = k; a >= 0; a = skeleton.joints[a].parent) in_subtree[a][k] = 1;
   // Surfaces: closest-point search structures, and the targets the fit uses (the map's
   // targets blended with closest surface points, recomputed every iteration).
   const double diagonal = bounding_box(V).diagonal();
@@ -173,83 +399,28 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     if (cancel) cancel->throw_if_cancelled();
     // Transforms: bone by bone, fit to what the other bones leave unexplained (SSDR).
+    // Per joint: the vertices its subtree drives (some influence in it), for this
+    // iteration's weights.
+    std::vector<std::vector<int>> subtree_vertices(J);
+    if (options.rigid_bones && options.subtree_rotations)
+      for (int i = 0; i < n; ++i) {
+        std::vector<char> seen(J, 0);
+        for (int k = 0; k < kMaxInfluences; ++k) {
+          if (weights.weights(i, k) <= 0) continue;
+          for (int a = weights.joints(i, k); a >= 0; a = skeleton.joints[a].parent) {
+            if (seen[a]) break;
+            seen[a] = 1;
+            subtree_vertices[a].push_back(i);
+          }
+        }
+      }
     parallel_for(T, options.threads, [&](int t) {
       update_targets(t);
-      const Vertices& targets = fit_targets[t];
-      auto& g = frames[t].global;
-      Vertices current = skin(V, skeleton, weights, g);
-      for (int j : order) {
-        // Vertices influenced by j, their weight and residual target for bone j alone.
-        Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
-        double total = 0;
-        struct Term {
-          int i;
-          double w;
-          Eigen::Vector3d a, b;
-        };
-        std::vector<Term> terms;
-        const Eigen::Matrix3d Rj = g[j].rotation.toRotationMatrix();
-        for (int i = 0; i < n; ++i) {
-          for (int k = 0; k < kMaxInfluences; ++k) {
-            if (weights.joints(i, k) != j || weights.weights(i, k) <= 0) continue;
-            const double w = weights.weights(i, k);
-            const Eigen::Vector3d a = V.row(i).transpose() - skeleton.joints[j].position;
-            const Eigen::Vector3d own = w * (Rj * a + g[j].translation);
-            // Target for w * G_j(a): the frame target minus the other bones' share.
-            const Eigen::Vector3d rest = current.row(i).transpose() - own;
-            const Eigen::Vector3d b = (targets.row(i).transpose() - rest) / w;
-            terms.push_back({i, w * w, a, b});
-            ca += w * w * a;
-            cb += w * w * b;
-            total += w * w;
-          }
-        }
-        const int parent = skeleton.joints[j].parent;
-        RigidTransform updated = g[j];
-        if (options.rigid_bones && parent >= 0) {
-          // The joint stays where its parent's bone carries it (bone lengths constant);
-          // only the rotation about it is fitted.
-          const Eigen::Vector3d q = g[parent].rotation * (skeleton.joints[j].position -
-                                                          skeleton.joints[parent].position) +
-                                    g[parent].translation;
-          // The bone should also point at its children's transferred positions: they keep
-          // the articulated joints following the (well-centred) transfer.
-          const double pivot = options.joint_pivot_weight * std::max(total, 1.0);
-          for (int c : children[j])
-            H += pivot * (skeleton.joints[c].position - skeleton.joints[j].position) *
-                 (frames[t].joints.row(c).transpose() - q).transpose();
-          if ((terms.size() >= 3 && total > 0) || !children[j].empty()) {
-            for (const auto& term : terms) H += term.w * term.a * (term.b - q).transpose();
-            updated.rotation = Eigen::Quaterniond(rotation_from_covariance(H)).normalized();
-          } else {
-            updated.rotation = g[parent].rotation;
-          }
-          updated.translation = q;
-        } else {
-          if (terms.size() < 3 || total <= 0) continue;
-          // The joint's own position as one more weighted correspondence.
-          const double pivot = options.joint_pivot_weight * total;
-          const Eigen::Vector3d pa = Eigen::Vector3d::Zero(),
-                                pb = frames[t].joints.row(j).transpose();
-          ca = (ca + pivot * pa) / (total + pivot);
-          cb = (cb + pivot * pb) / (total + pivot);
-          for (const auto& term : terms) H += term.w * (term.a - ca) * (term.b - cb).transpose();
-          H += pivot * (pa - ca) * (pb - cb).transpose();
-          const Eigen::Matrix3d R = rotation_from_covariance(H);
-          updated.rotation = Eigen::Quaterniond(R).normalized();
-          updated.translation = cb - R * ca;
-        }
-        const Eigen::Matrix3d R = updated.rotation.toRotationMatrix();
-        // Keep `current` in step with the new transform of j.
-        for (const auto& term : terms) {
-          const double w = std::sqrt(term.w);
-          current.row(term.i) +=
-              (w * (R * term.a + updated.translation - (Rj * term.a + g[j].translation)))
-                  .transpose();
-        }
-        g[j] = updated;
-      }
+      fit_bones_one_by_one(V, skeleton, weights, fit_targets[t], frames[t], order, children,
+                           options);
+      if (options.rigid_bones && options.subtree_rotations)
+        fit_articulated_frame(V, skeleton, weights, fit_targets[t], frames[t], subtree_vertices,
+                              in_subtree, order, options.joint_pivot_weight);
     });
     if (cancel) cancel->throw_if_cancelled();
 

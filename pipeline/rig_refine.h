@@ -35,6 +35,14 @@ struct RigRefineOptions {
   // animator can use); only rotations are fitted for them. Off: every joint is a free
   // rigid transform tied to its transferred position by the pivot term.
   bool rigid_bones = true;
+  // Articulated: after the bone-by-bone fit, a second pass in which each joint turns its
+  // whole subtree about it (the root moves it all), fitted to every vertex the subtree
+  // drives and to its joints' transferred positions: a descent step of the skinning error,
+  // which the bone-by-bone fit is not (turning a bone moves its children, which its fit
+  // ignores). Crane, 175 frames: skinning RMSE 1.73 -> 1.65 %, CV max 3.6 -> 2.1 %;
+  // CesiumMan (run-default.sh) 1.25 -> 1.23 %; CesiumMan with its given skeleton: joint
+  // error 0.38 -> 0.36 %, RMSE 0.68 -> 0.67 %.
+  bool subtree_rotations = true;
   // With surfaces: the share of each target taken from the closest surface point (the
   // rest stays with the map's target), and the largest accepted distance (x bbox diagonal).
   // 0 leaves the surfaces unread. Measured with 0.7 against 0, the rig fitted to the final
@@ -60,15 +68,16 @@ struct RigFitFrame {
   // closest compatible surface point (skeleton-driven ICP), so errors of the map that
   // the rig cannot explain (a limb's twist, sliding) are corrected by the shape itself.
   const Mesh* surface = nullptr;
-  Vertices joints;   // J x 3: transferred joint positions
+  Vertices joints;                     // J x 3: transferred joint positions
   std::vector<RigidTransform> global;  // in: initial transforms; out: refined
 };
 
 // Refines `frames[t].global` and `weights` in place. Returns the RMSE of the skinned
 // source against the given (map) targets after each iteration (first entry: before
 // refinement). With surfaces, `targets` are left as given.
-std::vector<double> refine_rig(const Vertices& bind_V, const Skeleton& skeleton, SkinWeights& weights,
-                               std::vector<RigFitFrame>& frames, const RigRefineOptions& options = {},
+std::vector<double> refine_rig(const Vertices& bind_V, const Skeleton& skeleton,
+                               SkinWeights& weights, std::vector<RigFitFrame>& frames,
+                               const RigRefineOptions& options = {},
                                const CancelToken* cancel = nullptr);
 
 }  // namespace bsc

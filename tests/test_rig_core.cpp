@@ -8,6 +8,7 @@
 #include <random>
 
 #include "bone_transforms.h"
+#include "job.h"
 #include "joint_pivots.h"
 #include "joints_inside.h"
 #include "procrustes.h"
@@ -37,7 +38,8 @@ TEST(Procrustes, RecoversARotationIncludingTwist) {
   // A reflection is never returned.
   Vertices mirrored = tube.V;
   mirrored.col(0) *= -1;
-  EXPECT_GT(best_rotation_about_centroids(tube.V, mirrored, {}, nullptr, nullptr).determinant(), 0.99);
+  EXPECT_GT(best_rotation_about_centroids(tube.V, mirrored, {}, nullptr, nullptr).determinant(),
+            0.99);
 }
 
 // A three-joint chain along y inside a capsule; the upper half bends at the middle joint.
@@ -86,7 +88,9 @@ TEST(Transfer, RigidMotionMovesJointsExactly) {
   const Vertices source_joints = transfer_joints(groups, identity, arm.mesh.V);
   const Vertices target_joints = transfer_joints(groups, identity, moved);
   for (int j = 0; j < 3; ++j)
-    EXPECT_LT((target_joints.row(j).transpose() - (R * source_joints.row(j).transpose() + t)).norm(), 1e-9);
+    EXPECT_LT(
+        (target_joints.row(j).transpose() - (R * source_joints.row(j).transpose() + t)).norm(),
+        1e-9);
 }
 
 // Joints placed off their group's centroid (a given skeleton, an end joint inside its
@@ -176,7 +180,8 @@ TEST(Skinning, WeightsSumToOneWithAtMostFourAndBlendAtBorders) {
 
 TEST(BoneTransforms, RecoverBendAndTwistAndReproduceThePose) {
   const Arm arm = make_arm();
-  const Eigen::Matrix3d upper = axis_angle(50, {0, 0, 1}) * axis_angle(40, {0, 1, 0});  // bend after twist
+  const Eigen::Matrix3d upper =
+      axis_angle(50, {0, 0, 1}) * axis_angle(40, {0, 1, 0});  // bend after twist
   const Vertices posed = pose_arm(arm.mesh.V, upper);
   const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
   Vertices joints = arm.skeleton.positions();
@@ -247,7 +252,8 @@ TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
   ASSERT_EQ(history.size(), 5u);
   EXPECT_LT(history.back(), 0.25 * history.front()) << history.front() << " -> " << history.back();
   for (size_t k = 1; k < history.size(); ++k) EXPECT_LE(history[k], history[k - 1] * 1.001);
-  for (int i = 0; i < weights.num_vertices(); ++i) EXPECT_NEAR(weights.weights.row(i).sum(), 1.0, 1e-9);
+  for (int i = 0; i < weights.num_vertices(); ++i)
+    EXPECT_NEAR(weights.weights.row(i).sum(), 1.0, 1e-9);
 }
 
 // Two of eight frames with wrong targets (a failed map): counted less in the weight fit,
@@ -450,14 +456,76 @@ TEST(JointPivots, AnEstimateOutsideTheSurfaceIsNotTaken) {
   EXPECT_GT((free.row(1) - c.arm.skeleton.positions().row(1)).norm(), 0.2);
 }
 
+// The extracted elbow sits 0.3 up the forearm from where the arm bends. The rig assembly
+// moves it to the pivot, derives the weights again from the moved skeleton, and fits the
+// articulated transforms turning whole subtrees: the rig reproduces the frames far better
+// than bone-by-bone fits alone on the extracted skeleton's weights.
+TEST(RigAssembly, AnOffPivotElbowMovesAndTheArticulatedFitReproducesTheFrames) {
+  const Arm arm = make_arm();  // joints at y = 0, 1, 2
+  const Rig truth = smooth_arm_rig(arm, bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint));
+  auto source = std::make_shared<SourceResult>();
+  source->mesh = arm.mesh;
+  source->skeleton = arm.skeleton;
+  source->skeleton.joints[1].position = Eigen::Vector3d(0.0, 1.3, 0.0);
+  source->vertex_joint = arm.vertex_joint;
+  source->bone_region = bone_regions(source->mesh.V, source->skeleton, source->vertex_joint);
+  source->weights = skin_weights_by_diffusion(source->mesh.V, source->mesh.F, source->bone_region,
+                                              3, {.smoothing = 0.08});
+  std::vector<std::shared_ptr<const FrameResult>> frames;
+  std::vector<Vertices> truth_positions;
+  for (int t = 0; t < 10; ++t) {
+    const auto g = bent_arm_pose(
+        arm, axis_angle(12.0 * t, {0, 0, 1}) * axis_angle(20.0 * std::sin(t), {1, 0, 0}));
+    auto f = std::make_shared<FrameResult>();
+    f->index = t;
+    f->mesh = arm.mesh;
+    f->mesh.V = skin_vertices(truth, g);
+    f->aligned = f->mesh.V;
+    truth_positions.push_back(f->mesh.V);
+    // Transferred joints: where the true motion carries the extracted joints.
+    f->joints.resize(3, 3);
+    for (int j = 0; j < 3; ++j) {
+      const int bone = j == 1 ? 1 : j;
+      f->joints.row(j) = (g[bone].rotation * (source->skeleton.joints[j].position -
+                                              arm.skeleton.joints[bone].position) +
+                          g[bone].translation)
+                             .transpose();
+    }
+    f->global = bone_transforms(source->skeleton, source->mesh.V, f->aligned, source->bone_region,
+                                f->joints);
+    frames.push_back(f);
+  }
+  auto rig_error = [&](bool new_steps, Eigen::Vector3d* elbow) {
+    JobOptions options;
+    options.threads = 1;
+    options.reweight_after_pivots = new_steps;
+    options.refine.subtree_rotations = new_steps;
+    options.skinning.smoothing = 0.08;  // as the source's weights above
+    const Rig rig = assemble_rig(*source, frames, options);
+    *elbow = rig.skeleton.joints[1].position;
+    double squared = 0;
+    long count = 0;
+    for (size_t t = 0; t < frames.size(); ++t) {
+      squared += (skin_vertices(rig, rig.frames[t].global) - truth_positions[t]).squaredNorm();
+      count += truth_positions[t].rows();
+    }
+    return std::sqrt(squared / count);
+  };
+  Eigen::Vector3d elbow_before, elbow;
+  const double before = rig_error(false, &elbow_before);
+  const double now = rig_error(true, &elbow);
+  EXPECT_LT((elbow - Eigen::Vector3d(0, 1, 0)).norm(), 0.1) << elbow.transpose();
+  EXPECT_LT(now, 0.6 * before) << before << " " << now;
+}
+
 // A joint the articulated fit put outside moves towards its transferred position just
 // far enough to be inside; inside joints, and joints whose transfer is outside too, stay.
 TEST(JointsInside, OutsideJointsMoveInAlongTheWayToTheirTransfer) {
   const Mesh capsule = test::capsule(2.0, 0.3, 8, 24);  // axis along y, radius 0.3
   std::vector<RigidTransform> global(3);
-  global[0].translation = Eigen::Vector3d(0.0, 0.5, 0.0);   // inside
-  global[1].translation = Eigen::Vector3d(0.6, 1.0, 0.0);   // outside, transfer inside
-  global[2].translation = Eigen::Vector3d(0.0, 1.0, 0.9);   // outside, transfer outside too
+  global[0].translation = Eigen::Vector3d(0.0, 0.5, 0.0);  // inside
+  global[1].translation = Eigen::Vector3d(0.6, 1.0, 0.0);  // outside, transfer inside
+  global[2].translation = Eigen::Vector3d(0.0, 1.0, 0.9);  // outside, transfer outside too
   Vertices transferred(3, 3);
   transferred << 0.05, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.8;
   const int moved = pull_joints_inside(global, transferred, capsule);
@@ -467,8 +535,8 @@ TEST(JointsInside, OutsideJointsMoveInAlongTheWayToTheirTransfer) {
   const Eigen::Vector3d p = global[1].translation;
   EXPECT_NEAR(p.y(), 1.0, 1e-12);
   EXPECT_NEAR(p.z(), 0.0, 1e-12);
-  EXPECT_LT(p.x(), 0.3);   // inside the radius
-  EXPECT_GT(p.x(), 0.2);   // but only just: it moved no further than needed
+  EXPECT_LT(p.x(), 0.3);  // inside the radius
+  EXPECT_GT(p.x(), 0.2);  // but only just: it moved no further than needed
 }
 
 // With the hierarchy, a joint outside turns about its parent (with its child) until it is
