@@ -277,8 +277,9 @@ Rig assemble_rig(const SourceResult& source,
     for (auto& frame : fit) anchored.push_back(&frame.global);
     move_rest_joints(rig.skeleton, anchored, moved);
     // The weights follow the moved joints: each vertex's bone is the nearest segment of
-    // the skeleton the rig uses (CesiumMan, scripts/run-default.sh: skinning RMSE 1.37 ->
-    // 1.25 %; crane 1.730 -> 1.732 %, CV max 3.55 -> 4.08 %).
+    // the skeleton the rig uses. Measured with the bone-by-bone refinement alone
+    // (RigRefineOptions::subtree_rotations off): CesiumMan (scripts/run-default.sh) skinning
+    // RMSE 1.37 -> 1.25 %; crane 1.730 -> 1.732 %, CV max 3.55 -> 4.08 %.
     if (options.reweight_after_pivots) {
       const auto region = bone_regions(source.mesh.V, rig.skeleton, source.vertex_joint);
       rig.weights = skin_weights_by_diffusion(source.mesh.V, source.mesh.F, region,
