@@ -177,25 +177,12 @@ void fit_articulated_frame(const Vertices& V, const Skeleton& skeleton, const Sk
                            const Vertices& targets, RigFitFrame& frame,
                            const std::vector<std::vector<int>>& subtree_vertices,
                            const std::vector<std::vector<char>>& in_subtree,
-                           const std::vector<int>& order, double pivot_weight) {
+                           const std::vector<int>& order, const Eigen::VectorXd& tie) {
   const int n = static_cast<int>(V.rows()), J = skeleton.size();
   auto& g = frame.global;
   std::vector<Eigen::Matrix3d> R(J);
   for (int j = 0; j < J; ++j) R[j] = g[j].rotation.toRotationMatrix();
   Vertices current = skin(V, skeleton, weights, g);
-  // The tie of each joint to its transferred position, one weight per joint for every
-  // step (so that each step lowers one objective): the pivot weight times the vertex
-  // weight of the bone that carries the joint (its parent's; the root's own).
-  Eigen::VectorXd bone_total = Eigen::VectorXd::Zero(J);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < kMaxInfluences; ++k)
-      if (weights.weights(i, k) > 0)
-        bone_total[weights.joints(i, k)] += weights.weights(i, k) * weights.weights(i, k);
-  Eigen::VectorXd tie(J);
-  for (int c = 0; c < J; ++c) {
-    const int carrier = skeleton.joints[c].parent >= 0 ? skeleton.joints[c].parent : c;
-    tie[c] = pivot_weight * std::max(bone_total[carrier], 1.0);
-  }
   // Per vertex: the part of its skinned position its subtree drives, and that share.
   Vertices driven(n, 3);
   Eigen::VectorXd share(n);
@@ -238,40 +225,27 @@ void fit_articulated_frame(const Vertices& V, const Skeleton& skeleton, const Sk
           H += tie[c] * (g[c].translation - from) *
                (frame.joints.row(c).transpose() - to).transpose();
     } else {
-      // The root: a rigid motion of the whole skeleton (weighted centroids first).
-      Eigen::Vector3d cu = Eigen::Vector3d::Zero(), cv = Eigen::Vector3d::Zero();
-      double total = 0;
-      auto add = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v, double w) {
-        cu += w * u;
-        cv += w * v;
-        total += w;
-      };
-      std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
-      std::vector<double> pair_weight;
+      // The root: a rigid motion of the whole skeleton, fitted to its vertices (share_i = 1
+      // where the weights sum to one) and to every joint's transferred position.
+      const int rows = static_cast<int>(subtree_vertices[j].size()) + J;
+      Eigen::Matrix<double, Eigen::Dynamic, 3> A(rows, 3), B(rows, 3);
+      Eigen::VectorXd w(rows);
+      int r = 0;
       for (int i : subtree_vertices[j]) {
         if (share[i] <= 0) continue;
         const Eigen::Vector3d rest = current.row(i).transpose() - driven.row(i).transpose();
-        // share_i = 1 for a vertex the root's subtree (everything) drives alone.
-        const Eigen::Vector3d u = driven.row(i).transpose() / share[i];
-        const Eigen::Vector3d v = (targets.row(i).transpose() - rest) / share[i];
-        pairs.emplace_back(u, v);
-        pair_weight.push_back(share[i] * share[i]);
-        ++count;
+        A.row(r) = driven.row(i) / share[i];
+        B.row(r) = (targets.row(i).transpose() - rest).transpose() / share[i];
+        w[r++] = share[i] * share[i];
       }
-      pairs.emplace_back(g[j].translation, frame.joints.row(j).transpose());
-      pair_weight.push_back(tie[j]);
-      for (int c = 0; c < J; ++c)
-        if (c != j) {
-          pairs.emplace_back(g[c].translation, frame.joints.row(c).transpose());
-          pair_weight.push_back(tie[c]);
-        }
-      for (size_t p = 0; p < pairs.size(); ++p)
-        add(pairs[p].first, pairs[p].second, pair_weight[p]);
-      cu /= total;
-      cv /= total;
-      for (size_t p = 0; p < pairs.size(); ++p)
-        H += pair_weight[p] * (pairs[p].first - cu) * (pairs[p].second - cv).transpose();
-      const Eigen::Matrix3d dR = rotation_from_covariance(H);
+      for (int c = 0; c < J; ++c) {
+        A.row(r) = g[c].translation.transpose();
+        B.row(r) = frame.joints.row(c);
+        w[r++] = tie[c];
+      }
+      Eigen::Vector3d cu, cv;
+      const Eigen::Matrix3d dR =
+          best_rotation_about_centroids(A.topRows(r), B.topRows(r), w.head(r), &cu, &cv);
       const Eigen::Vector3d d = cv - dR * cu;
       for (int b = 0; b < J; ++b) {
         if (!sub[b]) continue;
@@ -399,10 +373,22 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     if (cancel) cancel->throw_if_cancelled();
     // Transforms: bone by bone, fit to what the other bones leave unexplained (SSDR).
-    // Per joint: the vertices its subtree drives (some influence in it), for this
-    // iteration's weights.
+    // Per joint: the vertices its subtree drives (some influence in it), and its tie to its
+    // transferred position, for this iteration's weights. One tie weight per joint for
+    // every step, so that each step lowers one objective: the pivot weight times the vertex
+    // weight of the bone that carries the joint (its parent's; the root's own).
     std::vector<std::vector<int>> subtree_vertices(J);
-    if (options.rigid_bones && options.subtree_rotations)
+    Eigen::VectorXd tie(J);
+    if (options.rigid_bones && options.subtree_rotations) {
+      Eigen::VectorXd bone_total = Eigen::VectorXd::Zero(J);
+      for (int i = 0; i < n; ++i)
+        for (int k = 0; k < kMaxInfluences; ++k)
+          if (weights.weights(i, k) > 0)
+            bone_total[weights.joints(i, k)] += weights.weights(i, k) * weights.weights(i, k);
+      for (int c = 0; c < J; ++c) {
+        const int carrier = skeleton.joints[c].parent >= 0 ? skeleton.joints[c].parent : c;
+        tie[c] = options.joint_pivot_weight * std::max(bone_total[carrier], 1.0);
+      }
       for (int i = 0; i < n; ++i) {
         std::vector<char> seen(J, 0);
         for (int k = 0; k < kMaxInfluences; ++k) {
@@ -414,13 +400,14 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
           }
         }
       }
+    }
     parallel_for(T, options.threads, [&](int t) {
       update_targets(t);
       fit_bones_one_by_one(V, skeleton, weights, fit_targets[t], frames[t], order, children,
                            options);
       if (options.rigid_bones && options.subtree_rotations)
         fit_articulated_frame(V, skeleton, weights, fit_targets[t], frames[t], subtree_vertices,
-                              in_subtree, order, options.joint_pivot_weight);
+                              in_subtree, order, tie);
     });
     if (cancel) cancel->throw_if_cancelled();
 

@@ -57,6 +57,14 @@ class DeflatedOp {
   mutable Eigen::VectorXd c_;
 };
 
+// Entries uniform in [-0.5, 0.5) from a fixed 64-bit LCG stream: reproducible start vectors.
+void fill_deterministic(double* x, Eigen::Index count, std::uint64_t& state) {
+  for (Eigen::Index i = 0; i < count; ++i) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    x[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+  }
+}
+
 // Largest mesh solved densely when nearly the whole spectrum is asked for.
 constexpr Eigen::Index kDenseLimit = 3000;
 
@@ -74,10 +82,7 @@ double largest_deflated_ritz_value(const ShiftInvertOp& op, const Eigen::MatrixX
   Eigen::MatrixXd K(n, steps + 1);
   Eigen::VectorXd v(n);
   std::uint64_t state = 0x2545F4914F6CDD1Dull;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    v[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
-  }
+  fill_deterministic(v.data(), n, state);
   v -= Q * (Q.transpose() * v);
   K.col(0) = v / v.norm();
   Eigen::MatrixXd T = Eigen::MatrixXd::Zero(steps, steps);
@@ -118,10 +123,7 @@ DeflatedResult deflated_pairs(const ShiftInvertOp& op, const Eigen::MatrixXd& Q,
   // Deterministic start vector in range(P).
   Eigen::VectorXd start(n);
   std::uint64_t state = 0x9E3779B97F4A7C15ull;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    start[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
-  }
+  fill_deterministic(start.data(), n, state);
   start -= Q * (Q.transpose() * start);
   eigs.init(start.data());
   eigs.compute(Spectra::SortRule::LargestMagn, max_restarts, tolerance,
@@ -164,11 +166,7 @@ BlockResult block_pairs(const SparseCholesky& factor, const Eigen::VectorXd& sqr
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m_max + b, m_max + b);
   Eigen::MatrixXd F(n, b), W(n, b), scaled(n, b);
   std::uint64_t state = 0x2545F4914F6CDD1Dull;  // deterministic start block
-  for (Eigen::Index j = 0; j < b; ++j)
-    for (Eigen::Index i = 0; i < n; ++i) {
-      state = state * 6364136223846793005ull + 1442695040888963407ull;
-      F(i, j) = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
-    }
+  fill_deterministic(F.data(), n * b, state);   // column by column
   // Orthonormal columns spanning X; a (numerically) rank-deficient X gets its missing
   // directions from a Householder basis.
   auto orthonormalise = [&](Eigen::MatrixXd& X) {
@@ -276,13 +274,13 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   ShiftInvertOp op(ops.shifted, sqrt_mass);
   const int ncv = options.ncv > k ? std::min<int>(options.ncv, static_cast<int>(n))
                                   : std::min<int>(static_cast<int>(n), 2 * k + 1);
-  const bool block = options.solver == EigenSolver::Block ||
-                     (options.solver == EigenSolver::Auto && n >= options.block_from_vertices);
-  const int b = std::max(1, options.block_size);
+  const bool block = (options.solver == EigenSolver::Block ||
+                      (options.solver == EigenSolver::Auto && n >= options.block_from_vertices)) &&
+                     k + 3 * std::max(1, options.block_size) <= n;
   Eigen::VectorXd values;
   Eigen::MatrixXd vectors;  // orthonormal in the symmetric form
   int restarts = 0, solves = 0;
-  if (block && k + 3 * b <= n) {
+  if (block) {
     BlockResult r = block_pairs(ops.shifted, sqrt_mass, k, ops.shift, options);
     values = std::move(r.values);
     vectors = std::move(r.vectors);
@@ -354,7 +352,7 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   s.vectors.array().colwise() /= sqrt_mass.array();
   s.restarts = restarts;
   s.solves = solves;
-  s.block = block && k + 3 * b <= n;
+  s.block = block;
   for (Eigen::Index i = 1; i < s.values.size(); ++i)
     if (s.values[i] < s.values[i - 1])
       throw std::logic_error("laplace_spectrum: unsorted eigenvalues");
