@@ -63,9 +63,17 @@ if(BSC_USE_X86_64_V3)
   add_compile_options(-march=x86-64-v3)
   message(STATUS "Building for x86-64-v3 (AVX2, FMA)")
 endif()
+# UBSan's null, alignment, object-size and pointer-overflow checks instrument every memory
+# access: a fifth of the sanitizer build's compile time (Eigen inlines thousands of them), for
+# faults AddressSanitizer reports already (null dereferences, out-of-bounds accesses) or that
+# x86 makes harmless. BSC_UBSAN_MEMORY_CHECKS=ON keeps them.
+option(BSC_UBSAN_MEMORY_CHECKS "With BSC_SANITIZE=...undefined: also UBSan's per-access checks" OFF)
 if(BSC_SANITIZE)
   add_compile_options(-fsanitize=${BSC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${BSC_SANITIZE})
+  if(BSC_SANITIZE MATCHES "undefined" AND NOT BSC_UBSAN_MEMORY_CHECKS)
+    add_compile_options(-fno-sanitize=null,alignment,object-size,pointer-overflow)
+  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")

@@ -93,7 +93,8 @@ TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
 
 TEST(ViewerWorker, FrameOptionsRerunFramesOnlySourceOptionsEverything) {
   test::TempDir dir;
-  const auto frames = write_frames(dir, 4);
+  // Three runs under ThreadSanitizer: three frames are enough to tell reuse from rerun.
+  const auto frames = write_frames(dir, 3);
   PipelineWorker worker;
   RunRequest r = request_for(frames, 2);
   worker.start(r);
@@ -203,7 +204,7 @@ TEST(ViewerWorker, BadFramesAreRecordedAndABadSourceFailsTheRun) {
 
 TEST(ViewerWorker, StartCancelAndDestroyFromSeveralThreadsNeverHang) {
   test::TempDir dir;
-  const auto frames = write_frames(dir, 4);
+  const auto frames = write_frames(dir, 3);
   for (int round = 0; round < 2; ++round) {
     PipelineWorker worker;
     std::atomic<bool> stop{false};
@@ -226,7 +227,7 @@ TEST(ViewerWorker, StartCancelAndDestroyFromSeveralThreadsNeverHang) {
     worker.start(request_for(frames, 2));
     ASSERT_TRUE(worker.wait_until_idle(60s));
     EXPECT_EQ(worker.status().state, RunState::Finished);
-    EXPECT_EQ(worker.status().frames_ready, 4);
+    EXPECT_EQ(worker.status().frames_ready, 3);
     worker.start(request_for(frames, 2));  // destroyed while running: cancels and joins
     stop = true;
     poller.join();

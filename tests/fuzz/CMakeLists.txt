@@ -6,7 +6,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 
-set(BSC_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+set(BSC_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 set(P ${CMAKE_SOURCE_DIR}/pipeline)
 add_library(bsc_fuzz_readers STATIC
   ${P}/mesh_io.cpp ${P}/mesh_headers.cpp ${P}/off_reader.cpp ${P}/obj_reader.cpp ${P}/validation.cpp ${P}/topology.cpp ${P}/mesh.cpp
