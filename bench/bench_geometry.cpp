@@ -152,6 +152,10 @@ BENCHMARK(BM_Spectrum)
 BENCHMARK(BM_Spectrum)
     ->ArgsProduct({{1}, {30, 50, 100}, {0, 8}, {0}})
     ->Unit(benchmark::kMillisecond);
+// Where the block solver starts to pay off: Lanczos against block by size and count.
+BENCHMARK(BM_Spectrum)
+    ->ArgsProduct({{0, 1}, {30, 50, 70}, {8}, {1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 // 100 eigenpairs with the factorisation's fill-reducing ordering forced. Arg 1: ordering
 // (0 AMD, 1 METIS, 2 CHOLMOD's default); counts the factor's non-zeros.
