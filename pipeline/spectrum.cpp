@@ -28,11 +28,19 @@ class ShiftInvertOp {
     factor_.solve(scaled_.data(), y_out, 1);
     Eigen::Map<Eigen::VectorXd>(y_out, n).array() *= sqrt_mass_.array();
   }
+  // Y = op(X) for a block of columns: one solve with X.cols() right-hand sides.
+  void apply(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::MatrixXd& Y) const {
+    scaled_block_ = sqrt_mass_.asDiagonal() * X;
+    Y.resize(X.rows(), X.cols());
+    factor_.solve(scaled_block_.data(), Y.data(), static_cast<int>(X.cols()));
+    Y = sqrt_mass_.asDiagonal() * Y;
+  }
 
  private:
   const SparseCholesky& factor_;
   const Eigen::VectorXd& sqrt_mass_;
   mutable Eigen::VectorXd scaled_;
+  mutable Eigen::MatrixXd scaled_block_;
 };
 
 // The shift-invert operator on the complement of the orthonormal columns Q: y = P op(x),
@@ -149,9 +157,9 @@ struct BlockResult {
   Eigen::MatrixXd vectors;
   int restarts = 0, solves = 0;
 };
-BlockResult block_pairs(const SparseCholesky& factor, const Eigen::VectorXd& sqrt_mass, int k,
-                        double shift, const SpectrumOptions& options) {
-  const Eigen::Index n = sqrt_mass.size();
+BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
+                        const SpectrumOptions& options) {
+  const Eigen::Index n = op.rows();
   const int b = std::max(1, options.block_size);
   const int requested = options.ncv > k ? options.ncv : 2 * k + 1;
   // Whole blocks, room for k pairs plus two blocks, and never more columns than rows.
@@ -164,7 +172,7 @@ BlockResult block_pairs(const SparseCholesky& factor, const Eigen::VectorXd& sqr
 
   Eigen::MatrixXd V(n, m_max + b);
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m_max + b, m_max + b);
-  Eigen::MatrixXd F(n, b), W(n, b), scaled(n, b);
+  Eigen::MatrixXd F(n, b), W(n, b);
   std::uint64_t state = 0x2545F4914F6CDD1Dull;  // deterministic start block
   fill_deterministic(F.data(), n * b, state);   // column by column
   // Orthonormal columns spanning X; a (numerically) rank-deficient X gets its missing
@@ -194,10 +202,7 @@ BlockResult block_pairs(const SparseCholesky& factor, const Eigen::VectorXd& sqr
     }
     V.middleCols(m, b) = F;
     m += b;
-    // W = A V_last: one solve with b right-hand sides.
-    scaled = sqrt_mass.asDiagonal() * V.middleCols(m - b, b);
-    factor.solve(scaled.data(), W.data(), b);
-    W = sqrt_mass.asDiagonal() * W;
+    op.apply(V.middleCols(m - b, b), W);  // W = A V_last
     r.solves += b;
     // H's new column block, and the residual block F = W - V C.
     Eigen::MatrixXd C = V.leftCols(m).transpose() * W;
@@ -281,7 +286,7 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   Eigen::MatrixXd vectors;  // orthonormal in the symmetric form
   int restarts = 0, solves = 0;
   if (block) {
-    BlockResult r = block_pairs(ops.shifted, sqrt_mass, k, ops.shift, options);
+    BlockResult r = block_pairs(op, k, ops.shift, options);
     values = std::move(r.values);
     vectors = std::move(r.vectors);
     restarts = r.restarts;
