@@ -172,20 +172,29 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
 
   Eigen::MatrixXd V(n, m_max + b);
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m_max + b, m_max + b);
-  Eigen::MatrixXd F(n, b), W(n, b);
+  Eigen::MatrixXd F(n, b), Q(n, b), W(n, b), QW(n, 2 * b);
+  // A V = V H + F B: B holds the residual's coefficients (the last block's rows; after a
+  // restart, the kept Ritz vectors' last rows).
+  Eigen::MatrixXd B(b, 0);
   std::uint64_t state = 0x2545F4914F6CDD1Dull;  // deterministic start block
   fill_deterministic(F.data(), n * b, state);   // column by column
-  // Orthonormal columns spanning X; a (numerically) rank-deficient X gets its missing
-  // directions from a Householder basis.
-  auto orthonormalise = [&](Eigen::MatrixXd& X) {
+  // X = Q R with orthonormal Q (Cholesky QR); false, X untouched, when X is (nearly) rank
+  // deficient.
+  auto cholesky_qr = [&](Eigen::MatrixXd& X, Eigen::MatrixXd& R) {
     const Eigen::MatrixXd G = X.transpose() * X;
     const Eigen::LLT<Eigen::MatrixXd> llt(G);
     const double floor = 1e-7 * std::sqrt(std::max(G.diagonal().maxCoeff(), 1e-300));
-    if (llt.info() == Eigen::Success &&
-        Eigen::MatrixXd(llt.matrixL()).diagonal().minCoeff() > floor) {
-      X = llt.matrixU().solve<Eigen::OnTheRight>(X);
-      return true;
-    }
+    if (llt.info() != Eigen::Success) return false;
+    R = llt.matrixU();
+    if (!(R.diagonal().minCoeff() > floor)) return false;
+    X = llt.matrixU().solve<Eigen::OnTheRight>(X);
+    return true;
+  };
+  // Orthonormal columns spanning X; a rank-deficient X gets its missing directions from a
+  // Householder basis.
+  auto orthonormalise = [&](Eigen::MatrixXd& X) {
+    Eigen::MatrixXd R;
+    if (cholesky_qr(X, R)) return true;
     const Eigen::HouseholderQR<Eigen::MatrixXd> qr(X);
     X = qr.householderQ() * Eigen::MatrixXd::Identity(n, X.cols());
     return false;
@@ -193,24 +202,73 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
   BlockResult r;
   int m = 0, since_check = 0;
   while (true) {
-    // The next block: the residual block, orthonormalised and orthogonalised again
-    // against the basis (a small residual loses orthogonality relative to its size).
-    for (int pass = 0; pass < 3; ++pass) {
-      const bool clean = orthonormalise(F);
-      if (m > 0) F.noalias() -= V.leftCols(m) * (V.leftCols(m).transpose() * F);
-      if (orthonormalise(F) && clean) break;
+    // The next block Q: the residual block, orthonormalised (Q R = F, Cholesky QR twice).
+    // Its second Gram-Schmidt pass against the basis is delayed to the pass after the
+    // solve, which reads the basis once for both V'Q and V'W; the solve's result is then
+    // corrected through the Krylov relation. Two passes over V per block instead of four
+    // (classical Gram-Schmidt twice), which bound the time here (crane, 10k vertices, 100
+    // pairs: 0.35 of 0.55 s before, 0.24-0.29 s now); the same eigenpairs to 1e-11.
+    Eigen::MatrixXd R, R2;
+    Q = F;
+    bool delayed = m > 0 && cholesky_qr(Q, R) && cholesky_qr(Q, R2);
+    if (delayed) {
+      R = R2 * R;
+    } else {
+      // The first block, or a residual too small to be orthonormalised on its own: the
+      // projection before the solve, repeated while it loses rank.
+      Q = F;
+      for (int pass = 0; pass < 3; ++pass) {
+        const bool clean = orthonormalise(Q);
+        if (m > 0) Q.noalias() -= V.leftCols(m) * (V.leftCols(m).transpose() * Q);
+        if (orthonormalise(Q) && clean) break;
+      }
     }
-    V.middleCols(m, b) = F;
-    m += b;
-    op.apply(V.middleCols(m - b, b), W);  // W = A V_last
+    op.apply(Q, W);  // W = A Q: one solve with b right-hand sides
     r.solves += b;
-    // H's new column block, and the residual block F = W - V C.
-    Eigen::MatrixXd C = V.leftCols(m).transpose() * W;
-    W.noalias() -= V.leftCols(m) * C;
-    H.block(0, m - b, m - b, b) = C.topRows(m - b);
-    H.block(m - b, 0, b, m - b) = C.topRows(m - b).transpose();
-    H.block(m - b, m - b, b, b) = 0.5 * (C.bottomRows(b) + C.bottomRows(b).transpose());
-    F = W;
+    Eigen::MatrixXd Cm(m, b), Cq;  // H's new column block: V'A Q and Q'A Q
+    if (m == 0) {
+      Cq = Q.transpose() * W;
+      F = W - Q * Cq;
+    } else {
+      QW.leftCols(b) = Q;
+      QW.rightCols(b) = W;
+      const Eigen::MatrixXd G = V.leftCols(m).transpose() * QW;  // first pass over V
+      const Eigen::MatrixXd D =
+          delayed ? Eigen::MatrixXd(G.leftCols(b)) : Eigen::MatrixXd::Zero(m, b);
+      const Eigen::MatrixXd C = G.rightCols(b);
+      // The projected block is Q - V D. With F = Q R and A V = V H + F B, its image is
+      // A (Q - V D) = W - V (H D) - Q (R B D); H's new column block follows to first
+      // order in D (the terms dropped are of the order of D squared).
+      const Eigen::MatrixXd HD = H.topLeftCorner(m, m) * D;
+      const Eigen::MatrixXd RBD =
+          delayed ? Eigen::MatrixXd(R * (B * D)) : Eigen::MatrixXd::Zero(b, b);
+      Cm = C - HD;
+      Cq = Q.transpose() * W - D.transpose() * C - RBD;
+      Eigen::MatrixXd coefficients(m, 2 * b);
+      coefficients.leftCols(b) = D;
+      coefficients.rightCols(b) = HD + Cm;
+      QW.noalias() -= V.leftCols(m) * coefficients;  // second pass over V
+      // QW = [Q - V D, A (Q - V D) - V Cm + Q (R B D)]. The projected block, normalised
+      // again (S'S its Gram matrix), and its image and coefficients with it: A is linear.
+      const Eigen::MatrixXd projected_image = QW.rightCols(b) - Q * RBD;
+      const Eigen::LLT<Eigen::MatrixXd> gram(QW.leftCols(b).transpose() * QW.leftCols(b));
+      if (gram.info() != Eigen::Success)
+        throw std::runtime_error("block_pairs: the new block lost its rank");
+      const Eigen::MatrixXd S_inverse = Eigen::MatrixXd(gram.matrixU())
+                                            .triangularView<Eigen::Upper>()
+                                            .solve(Eigen::MatrixXd::Identity(b, b));
+      Q = QW.leftCols(b) * S_inverse;
+      Cm = Cm * S_inverse;
+      Cq = S_inverse.transpose() * Cq * S_inverse;
+      F = projected_image * S_inverse - Q * Cq;  // the residual block: A Q - V Cm - Q Cq
+    }
+    V.middleCols(m, b) = Q;
+    m += b;
+    H.block(0, m - b, m - b, b) = Cm;
+    H.block(m - b, 0, b, m - b) = Cm.transpose();
+    H.block(m - b, m - b, b, b) = 0.5 * (Cq + Cq.transpose());
+    B.setZero(b, m);
+    B.rightCols(b).setIdentity();
     ++since_check;
     const bool full = m + b > m_max;
     if (!full && !(m >= k + b && since_check >= kCheckEvery)) continue;
@@ -240,6 +298,7 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
     V.leftCols(keep) = kept;
     H.setZero();
     H.diagonal().head(keep) = theta.head(keep);
+    B = B * Y.leftCols(keep);  // A V Y = V Y Theta + F (B Y)
     m = keep;
     ++r.restarts;
   }
@@ -279,9 +338,12 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
   ShiftInvertOp op(ops.shifted, sqrt_mass);
   const int ncv = options.ncv > k ? std::min<int>(options.ncv, static_cast<int>(n))
                                   : std::min<int>(static_cast<int>(n), 2 * k + 1);
-  const bool block = (options.solver == EigenSolver::Block ||
-                      (options.solver == EigenSolver::Auto && n >= options.block_from_vertices)) &&
-                     k + 3 * std::max(1, options.block_size) <= n;
+  const bool block =
+      (options.solver == EigenSolver::Block ||
+       (options.solver == EigenSolver::Auto &&
+        (n >= options.block_from_vertices ||
+         (n >= options.block_many_pairs_from_vertices && k >= options.block_many_pairs)))) &&
+      k + 3 * std::max(1, options.block_size) <= n;
   Eigen::VectorXd values;
   Eigen::MatrixXd vectors;  // orthonormal in the symmetric form
   int restarts = 0, solves = 0;

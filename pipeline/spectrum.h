@@ -8,7 +8,8 @@
 namespace bsc {
 
 enum class EigenSolver {
-  // Block above `block_from_vertices`, Spectra below.
+  // Block from `block_from_vertices` on, or from `block_many_pairs_from_vertices` when
+  // `block_many_pairs` or more are asked for; Spectra otherwise.
   Auto,
   // Spectra's single-vector Lanczos (Krylov-Schur restarts): each step orthogonalises one
   // vector against the whole basis, a matrix-vector product that reads the basis from
@@ -16,17 +17,22 @@ enum class EigenSolver {
   Lanczos,
   // Block Lanczos with thick restarts (block Krylov-Schur): `block_size` vectors per step,
   // one multi-right-hand-side solve and matrix-matrix products, which read the basis once
-  // per block. More solves than single-vector Lanczos (about 1.1-1.4x), less memory traffic.
+  // per block (twice per block, its second Gram-Schmidt pass delayed to the first). More
+  // solves than single-vector Lanczos (about 1.1-1.5x), less memory traffic.
   Block,
 };
 
 struct SpectrumOptions {
   EigenSolver solver = EigenSolver::Auto;
-  // Auto picks the block solver from this many vertices on. Crane, 100 eigenpairs, built
-  // for x86-64-v3 (AVX2, FMA): 10k vertices Lanczos 0.65 s / block 0.77 s; 40k 4.0 / 3.5 s;
-  // 160k 23.5 / 17.8 s (the basis no longer fits the caches, and the block products keep
-  // their speed where Lanczos' matrix-vector products do not).
+  // Auto picks the block solver from this many vertices on, and from the second count on
+  // when many pairs are asked. Crane, built for x86-64-v3 (AVX2, FMA), Lanczos / block
+  // (bench BM_Spectrum): 100 pairs at 2.5k vertices 0.093 / 0.123 s, 10k 0.54 / 0.45 s,
+  // 40k 2.36 / 1.99 s; at 10k, 30 pairs 0.11 / 0.16 s, 50 pairs 0.19 / 0.22 s, 70 pairs
+  // 0.39 / 0.31 s. The block solver needs more solves, and pays off where the basis is
+  // long or no longer fits the caches (its products read it once per block).
   int block_from_vertices = 25000;
+  int block_many_pairs_from_vertices = 8000;
+  int block_many_pairs = 60;
   int block_size = 4;
   // Krylov subspace dimension; 0 picks min(n, 2k + 1) (measured fastest at k = 100,
   // 10k vertices: larger spaces cost more per restart than the restarts they save). The
