@@ -16,9 +16,9 @@ enum class EigenSolver {
   // memory once per vector.
   Lanczos,
   // Block Lanczos with thick restarts (block Krylov-Schur): `block_size` vectors per step,
-  // one multi-right-hand-side solve and matrix-matrix products, which read the basis once
-  // per block (twice per block, its second Gram-Schmidt pass delayed to the first). More
-  // solves than single-vector Lanczos (about 1.1-1.5x), less memory traffic.
+  // one multi-right-hand-side solve and matrix-matrix products that read the basis twice
+  // per block (each block's second Gram-Schmidt pass shares the first pass after its
+  // solve). More solves than single-vector Lanczos (about 1.1-1.5x), less memory traffic.
   Block,
 };
 
