@@ -1,5 +1,6 @@
 #include "job.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -231,6 +232,48 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
     frame->error = frame_in.file + ": " + e.what();
   }
   return frame;
+}
+
+std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
+    const SourceResult& source, const Rig& rig,
+    const std::vector<std::shared_ptr<const FrameResult>>& frames, const JobOptions& options,
+    const CancelToken& cancel, const ProgressCallback& progress) {
+  // rig.frames holds, in order, the frames assemble_rig used.
+  std::vector<int> used;
+  for (size_t k = 0; k < frames.size(); ++k)
+    if (frames[k] && frames[k]->ok() && !frames[k]->global.empty())
+      used.push_back(static_cast<int>(k));
+  if (used.size() != rig.frames.size())
+    throw std::logic_error("register_frames_to_rig: the rig was not assembled from these frames");
+  std::vector<std::shared_ptr<const FrameResult>> result = frames;
+  std::atomic<int> done{0};
+  const int total = static_cast<int>(used.size());
+  if (progress) progress({"rig registration", 0, total});
+  parallel_for(total, options.threads, [&](int r) {
+    cancel.throw_if_cancelled();
+    const FrameResult& old = *frames[used[r]];
+    FrameResult prior;
+    prior.index = old.index;
+    prior.aligned = skin_vertices(rig, rig.frames[r].global);
+    prior.symmetry_confidence = old.symmetry_confidence;
+    auto tracked = track_frame(source, prior, old, options, cancel);
+    const double old_cost =
+        old.quality.count("alignment_cost") ? old.quality.at("alignment_cost") : 0;
+    if (tracked->ok() &&
+        tracked->quality.at("alignment_cost") <=
+            options.tracking_cost_ratio * old_cost + options.tracking_cost_margin) {
+      auto merged = std::make_shared<FrameResult>(*tracked);
+      // The left/right decision is the first pass's; its timings stay beside the round's.
+      merged->symmetry = old.symmetry;
+      merged->timings_ms = old.timings_ms;
+      for (const auto& [stage, ms] : tracked->timings_ms)
+        merged->timings_ms["rig round: " + stage] += ms;
+      result[used[r]] = std::move(merged);
+    }
+    if (progress) progress({"rig registration", ++done, total});
+  });
+  cancel.throw_if_cancelled();
+  return result;
 }
 
 Rig assemble_rig(const SourceResult& source,

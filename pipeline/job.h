@@ -73,6 +73,20 @@ struct JobOptions {
   double tracking_cost_ratio = 2.0;
   double tracking_cost_margin = 0.002;
   int tracking_recheck_every = 12;
+  // Sequences (run_rig_job): rounds of "the rig as the registration's prior". Once the rig
+  // is assembled, every frame is registered again from where the rig's skinned source sits
+  // on it (register_frames_to_rig) and the rig assembled again. The rig pools the whole
+  // sequence, so it starts each frame's registration nearer the truth than that frame's own
+  // map did. With rounds, the frames' first pass makes `first_pass_map_rounds` map rounds
+  // (CorrespondenceOptions::map_rounds) instead of the correspondence's own count: the
+  // rig round does them from the better start. Measured on the crane, 175 frames (skinning
+  // RMSE against the truth; frames' CPU time, both cores):
+  //   no round, 2 map rounds (the old default):  1.653 %, first pass 57.6 s
+  //   1 round, first pass 0 map rounds:           1.578 %, 37.0 + 23.7 s
+  //   1 round, first pass 2 map rounds:           1.509 %, 57.6 + 26.8 s
+  //   2 rounds, first pass 2 map rounds:          1.441 %, 57.6 + 2 x 24 s
+  int rig_rounds = 1;
+  int first_pass_map_rounds = 0;
 };
 
 // Everything computed on the source pose, shared read-only by every frame.
@@ -155,5 +169,14 @@ Rig assemble_rig(const SourceResult& source,
                  const JobOptions& options, const CancelToken* cancel = nullptr,
                  std::vector<double>* fit_history = nullptr,
                  std::map<std::string, double>* timings_ms = nullptr);
+
+// One rig round (JobOptions::rig_rounds): every frame the rig was assembled from is
+// registered again from the rig's skinned source on it (track_frame), and keeps the new
+// result unless it aligns far worse (tracking_cost_ratio / margin) or fails. Other frames
+// are returned as they were. `rig` must come from assemble_rig(source, frames, ...).
+std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
+    const SourceResult& source, const Rig& rig,
+    const std::vector<std::shared_ptr<const FrameResult>>& frames, const JobOptions& options,
+    const CancelToken& cancel, const ProgressCallback& progress = {});
 
 }  // namespace bsc

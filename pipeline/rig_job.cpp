@@ -97,6 +97,9 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   };
   lap("source");
 
+  // With rig rounds, the frames' own map rounds are left to the rig round (JobOptions::rig_rounds).
+  JobOptions first_pass = options;
+  if (options.rig_rounds > 0) first_pass.correspondence.map_rounds = options.first_pass_map_rounds;
   std::vector<std::shared_ptr<const FrameResult>> frames(input.frames.size());
   std::atomic<int> done{0};
   const int total = static_cast<int>(input.frames.size());
@@ -118,7 +121,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
       cancel.throw_if_cancelled();
       auto loaded = load_frame(i);
       frames[i] = loaded->ok() ? process_frame(*source, i, loaded->file, std::move(loaded->mesh),
-                                               options, cancel)
+                                               first_pass, cancel)
                                : std::shared_ptr<const FrameResult>(loaded);
       if (progress) progress({"frames", ++done, total});
     });
@@ -140,7 +143,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
           result = loaded;
         } else {
           if (previous && previous->ok() && since_check < options.tracking_recheck_every) {
-            auto tracked = track_frame(*source, *previous, *loaded, options, cancel);
+            auto tracked = track_frame(*source, *previous, *loaded, first_pass, cancel);
             const double cost = tracked->ok() ? tracked->quality.at("alignment_cost") : 1e9;
             const double reference = previous->quality.at("alignment_cost");
             if (tracked->ok() &&
@@ -150,7 +153,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
             }
           }
           if (!result) {
-            result = process_frame(*source, i, loaded->file, loaded->mesh, options, cancel);
+            result = process_frame(*source, i, loaded->file, loaded->mesh, first_pass, cancel);
             since_check = 0;
           }
         }
@@ -163,8 +166,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   cancel.throw_if_cancelled();
   lap("frames");
   if (progress) progress({"temporal consistency", 0, 1});
-  summary.recovered = recover_failed_frames(*source, frames, options, cancel);
-  summary.temporally_repaired = repair_temporal_consistency(*source, frames, options, cancel);
+  summary.recovered = recover_failed_frames(*source, frames, first_pass, cancel);
+  summary.temporally_repaired = repair_temporal_consistency(*source, frames, first_pass, cancel);
   if (progress) progress({"temporal consistency", 1, 1});
   lap("temporal consistency");
 
@@ -178,9 +181,21 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
 
   if (progress) progress({"rig", 0, 1});
   std::vector<double> fit_history;
-  const Rig rig = assemble_rig(*source, frames, options, &cancel, &fit_history, &job_timings);
+  Rig rig = assemble_rig(*source, frames, options, &cancel, &fit_history, &job_timings);
   phase_start = std::chrono::steady_clock::now();
   if (progress) progress({"rig", 1, 1});
+  for (int round = 0; round < options.rig_rounds; ++round) {
+    frames = register_frames_to_rig(*source, rig, frames, options, cancel, progress);
+    lap(("rig round " + std::to_string(round + 1) + ": registration").c_str());
+    if (progress) progress({"rig", 0, 1});
+    fit_history.clear();
+    std::map<std::string, double> round_timings;
+    rig = assemble_rig(*source, frames, options, &cancel, &fit_history, &round_timings);
+    for (const auto& [stage, ms] : round_timings)
+      job_timings["rig round " + std::to_string(round + 1) + ": " + stage] = ms;
+    phase_start = std::chrono::steady_clock::now();
+    if (progress) progress({"rig", 1, 1});
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<Vertices> rig_joints(frames.size());

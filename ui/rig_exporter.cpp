@@ -30,7 +30,14 @@ bool RigExporter::start(std::shared_ptr<const SourceResult> source,
   thread_ = std::thread([this, source = std::move(source), frames = std::move(frames),
                          options = std::move(options), out = std::move(out), cancel = cancel_] {
     try {
-      const Rig rig = assemble_rig(*source, frames, options, cancel.get());
+      Rig rig = assemble_rig(*source, frames, options, cancel.get());
+      // The rig rounds of `bsc rig` (JobOptions::rig_rounds), so both export the same kind of rig.
+      auto used = frames;
+      for (int round = 0; round < options.rig_rounds; ++round) {
+        set_status("exporting: rig round " + std::to_string(round + 1) + " ...", false);
+        used = register_frames_to_rig(*source, rig, used, options, *cancel);
+        rig = assemble_rig(*source, used, options, cancel.get());
+      }
       cancel->throw_if_cancelled();
       if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
       export_rig_gltf(rig, out);

@@ -24,25 +24,38 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
     bool quiet = false;
     long long max_vertices = kDefaultMaxVertices;
     std::string joint_pivots = "extracted";
+    int rig_rounds = JobOptions{}.rig_rounds;
   };
   auto o = std::make_shared<Options>();
-  cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")->required();
-  cmd->add_option("--frames", o->frames, "Frames (meshes or point sets): a directory, a glob or a list of files (natural order)")
+  cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")
+      ->required();
+  cmd->add_option(
+         "--frames", o->frames,
+         "Frames (meshes or point sets): a directory, a glob or a list of files (natural order)")
       ->required()
       ->expected(1, -1);
   cmd->add_option("--out", o->out, "Output directory (created if needed)")->required();
-  cmd->add_option("--source-skeleton", o->source_skeleton,
-                  "Use this skeleton ({\"joints\": [{name, parent, position}]}) instead of extracting one");
-  cmd->add_option("--fps", o->fps, "Frames per second of the animation")->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", o->threads, "Worker threads (0: every core)")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--keep-order", o->keep_order, "Keep --frames in the given order instead of natural order");
+  cmd->add_option(
+      "--source-skeleton", o->source_skeleton,
+      "Use this skeleton ({\"joints\": [{name, parent, position}]}) instead of extracting one");
+  cmd->add_option("--fps", o->fps, "Frames per second of the animation")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "Worker threads (0: every core)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--keep-order", o->keep_order,
+                "Keep --frames in the given order instead of natural order");
   cmd->add_flag("--as-points", o->as_points,
-                "Read the frames as point sets (their faces dropped); frames without faces are point sets anyway");
+                "Read the frames as point sets (their faces dropped); frames without faces are "
+                "point sets anyway");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
   cmd->add_option("--joint-pivots", o->joint_pivots,
                   "Move the rig's joints to the points their bones turn about over the sequence: "
                   "never, extracted (only an extracted skeleton; default) or always")
       ->check(CLI::IsMember({"never", "extracted", "always"}));
+  cmd->add_option("--rig-rounds", o->rig_rounds,
+                  "Times every frame is registered again from the assembled rig and the rig "
+                  "assembled again (0: none; each round costs about 0.3 s of CPU per frame)")
+      ->check(CLI::Range(0, 10));
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
@@ -52,6 +65,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       options.source_skeleton_file = o->source_skeleton;
       options.load.max_vertices = o->max_vertices;
       options.frames_as_points = o->as_points;
+      options.rig_rounds = o->rig_rounds;
       options.joint_pivots = o->joint_pivots == "never"    ? JobOptions::JointPivots::Never
                              : o->joint_pivots == "always" ? JobOptions::JointPivots::Always
                                                            : JobOptions::JointPivots::Extracted;
@@ -62,14 +76,15 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       ProgressLine progress(!o->quiet);
       const auto summary = run_rig_job(input, options, interrupt_token(), progress.callback());
       progress.finish();
-      for (const auto& skipped : summary.skipped) std::cerr << "bsc rig: skipped " << skipped << '\n';
+      for (const auto& skipped : summary.skipped)
+        std::cerr << "bsc rig: skipped " << skipped << '\n';
       if (!summary.recovered.empty())
         std::cerr
             << "bsc rig: " << summary.recovered.size()
             << " frame(s) whose own correspondence failed were found from a neighbouring frame"
                " (report.json: recovered_from_neighbours)\n";
-      std::cout << "rigged " << summary.frames_done << " of " << summary.frames_total << " frames in "
-                << summary.wall_seconds << " s\n";
+      std::cout << "rigged " << summary.frames_done << " of " << summary.frames_total
+                << " frames in " << summary.wall_seconds << " s\n";
       for (const auto& path : summary.written) std::cout << "  wrote " << path << '\n';
       return 0;
     };

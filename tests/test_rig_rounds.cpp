@@ -1,0 +1,53 @@
+// A rig round (JobOptions::rig_rounds, `bsc rig --rig-rounds`): every frame registered
+// again from the assembled rig's skinned source, then the rig assembled again. On the
+// bundled walk (every frame shares the source's connectivity, so the truth is known) the
+// round must bring the rig closer to the true frames than the run without it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace bsc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RoundRun {
+  nlohmann::json report, evaluation;
+};
+
+RoundRun rig_with_rounds(const fs::path& frames, const fs::path& out, int rounds) {
+  const auto r = test::run_bsc(
+      {"rig", "--quiet", "--rig-rounds", std::to_string(rounds), "--source",
+       (frames / "frame_000.obj").string(), "--frames", frames.string(), "--out", out.string()},
+      600);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto e =
+      test::run_bsc({"eval-rig", out.string(), "--truth", frames.string(), "--json"}, 300);
+  EXPECT_EQ(e.exit_code, 0) << e.err;
+  return {nlohmann::json::parse(test::read_text(out / "report.json")),
+          nlohmann::json::parse(e.out)};
+}
+
+TEST(RigRounds, ARoundFromTheRigBringsTheBundledWalkCloserToTheTruth) {
+  const fs::path frames = test::source_dir() / "assets" / "cesiumman" / "frames";
+  test::TempDir dir;
+  const RoundRun none = rig_with_rounds(frames, dir / "none", 0);
+  const RoundRun one = rig_with_rounds(frames, dir / "one", 1);
+  const double rmse_none = none.evaluation["skinning_rmse_percent_of_diagonal"].get<double>();
+  const double rmse_one = one.evaluation["skinning_rmse_percent_of_diagonal"].get<double>();
+  std::cout << "[ info ] skinning RMSE (% of the diagonal): no rig round " << rmse_none
+            << ", one round " << rmse_one << "\n";
+  EXPECT_LT(rmse_one, rmse_none);
+  EXPECT_TRUE(one.evaluation["same_joints_and_parents_in_every_frame"].get<bool>());
+  EXPECT_EQ(one.evaluation["inside_rate"].get<double>(), 1.0);
+  // The round is reported as a phase of its own, and no frame was lost to it.
+  EXPECT_TRUE(one.report["job_timings_ms"].contains("rig round 1: registration"));
+  EXPECT_FALSE(none.report["job_timings_ms"].contains("rig round 1: registration"));
+  EXPECT_EQ(one.report["quality"]["skipped_frames"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace bsc
