@@ -227,6 +227,8 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   const double max_d = options.max_pair_distance * sqrt_area;
   Vertices closest(n, 3);
   Eigen::VectorXd closest_weight(n), prior_weight(n);
+  Vertices reverse_sum(n, 3), reverse_points(n, 3);
+  Eigen::VectorXd reverse_weight = Eigen::VectorXd::Zero(n);
   std::vector<int> idx;
   std::vector<double> d2;
   const VertexAdjacency& adjacency = target.adjacency;
@@ -282,7 +284,34 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
     const double pw =
         options.prior_weight * std::pow(0.5, it / std::max(options.prior_half_life, 1e-9));
     prior_weight = pw * prior_trust;
-    fit({{&closest, &closest_weight}, {&prior, &prior_weight}});
+    if (options.reverse_weight > 0) {
+      Eigen::MatrixXd active_points(active.size(), 3);
+      for (size_t a = 0; a < active.size(); ++a) active_points.row(a) = x.row(active[a]);
+      const KdTree source_tree(active_points);
+      reverse_sum.setZero();
+      reverse_weight.setZero();
+      // As many target points as active vertices take part: the same stride on both sides.
+      for (Eigen::Index j = 0; j < target_points.rows(); j += std::max(1, options.stride)) {
+        const Eigen::Vector3d yj = target_points.row(j).transpose();
+        const int a = source_tree.nearest(yj.data());
+        if (a < 0) continue;
+        const int i = active[a];
+        if ((yj - x.row(i).transpose()).norm() > max_d) continue;
+        if (target_normals.row(j).dot(normals.row(i)) < options.min_normal_dot) continue;
+        reverse_sum.row(i) += yj.transpose();
+        reverse_weight[i] += 1;
+      }
+      for (int i : active)
+        if (reverse_weight[i] > 0) {
+          reverse_points.row(i) = reverse_sum.row(i) / reverse_weight[i];
+          reverse_weight[i] *= options.reverse_weight;
+        }
+      fit({{&closest, &closest_weight},
+           {&prior, &prior_weight},
+           {&reverse_points, &reverse_weight}});
+    } else {
+      fit({{&closest, &closest_weight}, {&prior, &prior_weight}});
+    }
   }
   deform(true);
   result.deformed = x;

@@ -42,6 +42,13 @@ struct RegistrationOptions {
   // adjacency only). Measured on the crane's 174 pairs: the same mean error, 10 % less
   // time per frame.
   bool walk_closest_points = true;
+  // Weight of the reverse pairs: every target point pulls the nearest compatible source
+  // vertex towards itself, so target regions the source left uncovered draw it back (the
+  // source-to-target pairs are point-to-plane and let it slide). 0: off. Measured with 0.5
+  // against 0 (`bsc rig`, skinning RMSE): crane 175 frames 1.512 / 1.578 %; CesiumMan
+  // extracted 1.151 / 1.182 %, every third frame 1.211 / 1.249 %, with its given skeleton
+  // 0.476 / 0.485 % (joint error 0.334 / 0.336 %); crane wall +5-10 % (interleaved).
+  double reverse_weight = 0.5;
 };
 
 struct DeformationGraph {
