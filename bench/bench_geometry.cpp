@@ -157,6 +157,23 @@ BENCHMARK(BM_Spectrum)
     ->ArgsProduct({{0, 1}, {30, 50, 70}, {8}, {1, 2}})
     ->Unit(benchmark::kMillisecond);
 
+// 100 eigenpairs by the block solver on one thread and on two. Arg 1: threads.
+void BM_SpectrumThreads(benchmark::State& state) {
+  const auto* m = mesh_for(state);
+  if (!m) return;
+  const auto ops = bsc::mesh_operators(m->V, m->F);
+  bsc::SpectrumOptions so;
+  so.solver = bsc::EigenSolver::Block;
+  so.threads = static_cast<int>(state.range(1));
+  bsc::Spectrum s;
+  for (auto _ : state) {
+    s = bsc::laplace_spectrum(ops, 100, so);
+    benchmark::DoNotOptimize(s.values.data());
+  }
+  state.counters["solves"] = s.solves;
+}
+BENCHMARK(BM_SpectrumThreads)->ArgsProduct({{1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
+
 // 100 eigenpairs with the factorisation's fill-reducing ordering forced. Arg 1: ordering
 // (0 AMD, 1 METIS, 2 CHOLMOD's default); counts the factor's non-zeros.
 void BM_SpectrumOrdering(benchmark::State& state) {

@@ -37,9 +37,11 @@ struct CorrespondenceOptions {
   int point_set_spectrum_size = 40;
   // The SIHKS needs the eigenpairs far less exactly than the spectrum's default gives them:
   // at 1e-6 the crane's SIHKS moves by 5e-10 (relative) and the spectrum takes 20 % less.
+  // One thread: the sequence's frames already run in parallel.
   SpectrumOptions spectrum = [] {
     SpectrumOptions o;
     o.tolerance = 1e-6;
+    o.threads = 1;
     return o;
   }();
   BasePointOptions base_points;

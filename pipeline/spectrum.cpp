@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "parallel.h"
+
 namespace bsc {
 namespace {
 
@@ -72,6 +74,33 @@ void fill_deterministic(double* x, Eigen::Index count, std::uint64_t& state) {
     x[i] = static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
   }
 }
+
+// The basis products split by rows over `threads` threads: they read the whole basis per
+// block and bound the block solver's time. Crane, 10k vertices, 100 pairs, interleaved:
+// the two passes over the basis 175 -> 115 ms and the restarts 40 -> 23 ms on two cores,
+// the whole solve 390 -> 320-345 ms; 160k vertices 10.6 -> 8.5 s.
+class RowSplit {
+ public:
+  RowSplit(Eigen::Index rows, int threads)
+      : rows_(rows),
+        threads_(static_cast<int>(std::clamp<Eigen::Index>(
+            resolve_thread_count(threads), 1, std::max<Eigen::Index>(1, rows / 2048)))) {}
+  int threads() const { return threads_; }
+  // body(part, first_row, row_count) for each part, in parallel.
+  template <class Body>
+  void run(const Body& body) const {
+    parallel_for(threads_, threads_, [&](int part) {
+      // Part boundaries on whole cache lines of a column.
+      const Eigen::Index begin = rows_ * part / threads_ / 8 * 8;
+      const Eigen::Index end = part + 1 == threads_ ? rows_ : rows_ * (part + 1) / threads_ / 8 * 8;
+      body(part, begin, end - begin);
+    });
+  }
+
+ private:
+  Eigen::Index rows_;
+  int threads_;
+};
 
 // Largest mesh solved densely when nearly the whole spectrum is asked for.
 constexpr Eigen::Index kDenseLimit = 3000;
@@ -199,6 +228,27 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
     X = qr.householderQ() * Eigen::MatrixXd::Identity(n, X.cols());
     return false;
   };
+  // The products with the basis V's first m columns, split by rows.
+  const RowSplit split(n, options.threads);
+  std::vector<Eigen::MatrixXd> partial(split.threads());
+  auto basis_transpose_times = [&](int m, const Eigen::MatrixXd& X) {  // V' X
+    split.run([&](int part, Eigen::Index row, Eigen::Index rows) {
+      partial[part].noalias() = V.block(row, 0, rows, m).transpose() * X.middleRows(row, rows);
+    });
+    Eigen::MatrixXd sum = partial[0];
+    for (int part = 1; part < split.threads(); ++part) sum += partial[part];
+    return sum;
+  };
+  auto subtract_basis_times = [&](int m, const Eigen::MatrixXd& C, Eigen::MatrixXd& X) {
+    split.run([&](int, Eigen::Index row, Eigen::Index rows) {
+      X.middleRows(row, rows).noalias() -= V.block(row, 0, rows, m) * C;
+    });
+  };
+  auto basis_times = [&](int m, const Eigen::Ref<const Eigen::MatrixXd>& C, Eigen::MatrixXd& X) {
+    split.run([&](int, Eigen::Index row, Eigen::Index rows) {
+      X.middleRows(row, rows).noalias() = V.block(row, 0, rows, m) * C;
+    });
+  };
   BlockResult r;
   int m = 0, since_check = 0;
   while (true) {
@@ -232,7 +282,7 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
     } else {
       QW.leftCols(b) = Q;
       QW.rightCols(b) = W;
-      const Eigen::MatrixXd G = V.leftCols(m).transpose() * QW;  // first pass over V
+      const Eigen::MatrixXd G = basis_transpose_times(m, QW);  // first pass over V
       const Eigen::MatrixXd D =
           delayed ? Eigen::MatrixXd(G.leftCols(b)) : Eigen::MatrixXd::Zero(m, b);
       const Eigen::MatrixXd C = G.rightCols(b);
@@ -247,7 +297,7 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
       Eigen::MatrixXd coefficients(m, 2 * b);
       coefficients.leftCols(b) = D;
       coefficients.rightCols(b) = HD + Cm;
-      QW.noalias() -= V.leftCols(m) * coefficients;  // second pass over V
+      subtract_basis_times(m, coefficients, QW);  // second pass over V
       // QW = [Q - V D, A (Q - V D) - V Cm + Q (R B D)]. The projected block, normalised
       // again (S'S its Gram matrix), and its image and coefficients with it: A is linear.
       const Eigen::MatrixXd projected_image = QW.rightCols(b) - Q * RBD;
@@ -285,7 +335,8 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
       if (!(residual <= options.tolerance * std::abs(theta[converged]))) break;
     }
     if (converged == k) {
-      r.vectors = V.leftCols(m) * Y.leftCols(k);
+      r.vectors.resize(n, k);
+      basis_times(m, Y.leftCols(k), r.vectors);
       r.values = (1.0 / theta.head(k).array() - shift).matrix();
       return r;
     }
@@ -294,7 +345,8 @@ BlockResult block_pairs(const ShiftInvertOp& op, int k, double shift,
       throw std::runtime_error("laplace_spectrum: block Lanczos did not converge for " +
                                std::to_string(k) + " eigenpairs (basis " + std::to_string(m_max) +
                                ")");
-    const Eigen::MatrixXd kept = V.leftCols(m) * Y.leftCols(keep);
+    Eigen::MatrixXd kept(n, keep);
+    basis_times(m, Y.leftCols(keep), kept);
     V.leftCols(keep) = kept;
     H.setZero();
     H.diagonal().head(keep) = theta.head(keep);

@@ -34,6 +34,10 @@ struct SpectrumOptions {
   int block_many_pairs_from_vertices = 8000;
   int block_many_pairs = 60;
   int block_size = 4;
+  // Threads for the block solver's products with its basis (split by rows; 0: every
+  // core). They bound its time, and two cores read the basis nearly twice as fast. Work
+  // that already runs meshes in parallel (the pipeline's frames) passes 1.
+  int threads = 0;
   // Krylov subspace dimension; 0 picks min(n, 2k + 1) (measured fastest at k = 100,
   // 10k vertices: larger spaces cost more per restart than the restarts they save). The
   // block solver rounds it up to whole blocks.

@@ -87,6 +87,24 @@ TEST(Spectrum, BlockSolverFindsTheSphereSpectrumAndAgreesWithLanczos) {
     EXPECT_LT(residual.col(j).norm(), 1e-6 * a.values[j] * scale.col(j).norm()) << j;
 }
 
+// The block solver's basis products split by rows over threads: one thread and three (an
+// uneven split) give the same spectrum, up to the order of the partial sums.
+TEST(Spectrum, BlockSolverGivesTheSameSpectrumOnOneThreadAndOnThree) {
+  const Mesh s = test::icosphere(5);  // 10242 vertices: three parts of ~3400 rows
+  const MeshOperators ops = mesh_operators(s.V, s.F);
+  SpectrumOptions one, three;
+  one.solver = three.solver = EigenSolver::Block;
+  one.threads = 1;
+  three.threads = 3;
+  const Spectrum a = laplace_spectrum(ops, 40, one);
+  const Spectrum b = laplace_spectrum(ops, 40, three);
+  ASSERT_EQ(a.size(), 40);
+  ASSERT_EQ(b.size(), 40);
+  for (int j = 0; j < 40; ++j) EXPECT_NEAR(a.values[j], b.values[j], 1e-9 * (1 + a.values[j])) << j;
+  const Eigen::MatrixXd gram = b.vectors.transpose() * ops.mass.asDiagonal() * b.vectors;
+  EXPECT_LT((gram - Eigen::MatrixXd::Identity(40, 40)).cwiseAbs().maxCoeff(), 1e-8);
+}
+
 // A small mesh with degenerate pairs, every block size from 1 up: the same eigenvalues
 // as the dense solver.
 TEST(Spectrum, BlockSolverAgreesWithTheDenseSolverForEveryBlockSize) {
