@@ -361,4 +361,31 @@ Rig assemble_rig(const SourceResult& source,
   return rig;
 }
 
+Rig rig_with_rounds(const SourceResult& source,
+                    std::vector<std::shared_ptr<const FrameResult>>& frames,
+                    const JobOptions& options, const CancelToken& cancel,
+                    const ProgressCallback& progress, std::vector<double>* fit_history,
+                    std::map<std::string, double>* timings_ms) {
+  if (progress) progress({"rig", 0, 1});
+  Rig rig = assemble_rig(source, frames, options, &cancel, fit_history, timings_ms);
+  if (progress) progress({"rig", 1, 1});
+  for (int round = 1; round <= options.rig_rounds; ++round) {
+    const std::string prefix = "rig round " + std::to_string(round) + ": ";
+    const auto start = std::chrono::steady_clock::now();
+    frames = register_frames_to_rig(source, rig, frames, options, cancel, progress);
+    if (timings_ms)
+      (*timings_ms)[prefix + "registration"] =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
+    if (progress) progress({"rig", 0, 1});
+    if (fit_history) fit_history->clear();
+    std::map<std::string, double> round_timings;
+    rig = assemble_rig(source, frames, options, &cancel, fit_history, &round_timings);
+    if (timings_ms)
+      for (const auto& [stage, ms] : round_timings) (*timings_ms)[prefix + stage] = ms;
+    if (progress) progress({"rig", 1, 1});
+  }
+  return rig;
+}
+
 }  // namespace bsc

@@ -179,4 +179,17 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
     const std::vector<std::shared_ptr<const FrameResult>>& frames, const JobOptions& options,
     const CancelToken& cancel, const ProgressCallback& progress = {});
 
+// The sequence's rig: assemble_rig, then options.rig_rounds rig rounds, each
+// register_frames_to_rig and assemble_rig again. `frames` ends as the frames the returned
+// rig was assembled from. Progress: a "rig" stage per assembly and the rounds'
+// "rig registration". *fit_history gets the last assembly's fit; *timings_ms the first
+// assembly's stages, then each round's prefixed "rig round N: " (its registration as
+// "rig round N: registration").
+Rig rig_with_rounds(const SourceResult& source,
+                    std::vector<std::shared_ptr<const FrameResult>>& frames,
+                    const JobOptions& options, const CancelToken& cancel,
+                    const ProgressCallback& progress = {},
+                    std::vector<double>* fit_history = nullptr,
+                    std::map<std::string, double>* timings_ms = nullptr);
+
 }  // namespace bsc

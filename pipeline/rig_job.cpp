@@ -179,23 +179,9 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   }
   if (summary.frames_done == 0) throw InputError(input.source, "no frame could be processed");
 
-  if (progress) progress({"rig", 0, 1});
   std::vector<double> fit_history;
-  Rig rig = assemble_rig(*source, frames, options, &cancel, &fit_history, &job_timings);
+  Rig rig = rig_with_rounds(*source, frames, options, cancel, progress, &fit_history, &job_timings);
   phase_start = std::chrono::steady_clock::now();
-  if (progress) progress({"rig", 1, 1});
-  for (int round = 0; round < options.rig_rounds; ++round) {
-    frames = register_frames_to_rig(*source, rig, frames, options, cancel, progress);
-    lap(("rig round " + std::to_string(round + 1) + ": registration").c_str());
-    if (progress) progress({"rig", 0, 1});
-    fit_history.clear();
-    std::map<std::string, double> round_timings;
-    rig = assemble_rig(*source, frames, options, &cancel, &fit_history, &round_timings);
-    for (const auto& [stage, ms] : round_timings)
-      job_timings["rig round " + std::to_string(round + 1) + ": " + stage] = ms;
-    phase_start = std::chrono::steady_clock::now();
-    if (progress) progress({"rig", 1, 1});
-  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::vector<Vertices> rig_joints(frames.size());

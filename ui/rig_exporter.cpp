@@ -30,14 +30,14 @@ bool RigExporter::start(std::shared_ptr<const SourceResult> source,
   thread_ = std::thread([this, source = std::move(source), frames = std::move(frames),
                          options = std::move(options), out = std::move(out), cancel = cancel_] {
     try {
-      Rig rig = assemble_rig(*source, frames, options, cancel.get());
       // The rig rounds of `bsc rig` (JobOptions::rig_rounds), so both export the same kind of rig.
       auto used = frames;
-      for (int round = 0; round < options.rig_rounds; ++round) {
-        set_status("exporting: rig round " + std::to_string(round + 1) + " ...", false);
-        used = register_frames_to_rig(*source, rig, used, options, *cancel);
-        rig = assemble_rig(*source, used, options, cancel.get());
-      }
+      int round = 0;
+      const auto show_round = [this, &round](const StageProgress& p) {
+        if (p.stage == "rig registration" && p.done == 0)
+          set_status("exporting: rig round " + std::to_string(++round) + " ...", false);
+      };
+      const Rig rig = rig_with_rounds(*source, used, options, *cancel, show_round);
       cancel->throw_if_cancelled();
       if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
       export_rig_gltf(rig, out);
