@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "geodesics.h"
@@ -227,8 +228,21 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   const double max_d = options.max_pair_distance * sqrt_area;
   Vertices closest(n, 3);
   Eigen::VectorXd closest_weight(n), prior_weight(n);
-  Vertices reverse_sum(n, 3), reverse_points(n, 3);
+  Vertices reverse_points(n, 3);
   Eigen::VectorXd reverse_weight = Eigen::VectorXd::Zero(n);
+  // The reverse pairs' target points (the same stride as the source's active vertices).
+  const int stride = std::max(1, options.stride);
+  std::vector<int> reverse_targets;
+  for (Eigen::Index j = 0; j < target_points.rows(); j += stride)
+    reverse_targets.push_back(static_cast<int>(j));
+  // With every vertex active, a target point's nearest source vertex is found by walking
+  // the source's edges from the last step's, as the forward pairs walk the target's: a
+  // k-d tree of the moved source per step cost more than the rest of the step.
+  const bool reverse_walk =
+      options.reverse_weight > 0 && options.walk_closest_points && stride == 1;
+  const VertexAdjacency source_adjacency =
+      reverse_walk ? vertex_adjacency(n, source.F) : VertexAdjacency{};
+  std::vector<int> reverse_nearest(reverse_targets.size(), -1);
   std::vector<int> idx;
   std::vector<double> d2;
   const VertexAdjacency& adjacency = target.adjacency;
@@ -285,25 +299,37 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
         options.prior_weight * std::pow(0.5, it / std::max(options.prior_half_life, 1e-9));
     prior_weight = pw * prior_trust;
     if (options.reverse_weight > 0) {
-      Eigen::MatrixXd active_points(active.size(), 3);
-      for (size_t a = 0; a < active.size(); ++a) active_points.row(a) = x.row(active[a]);
-      const KdTree source_tree(active_points);
-      reverse_sum.setZero();
+      // The tree over the moved active vertices, built when a target point has no walk start.
+      std::optional<KdTree> source_tree;
+      auto tree_nearest = [&](const Eigen::Vector3d& y) {
+        if (!source_tree) {
+          Eigen::MatrixXd active_points(active.size(), 3);
+          for (size_t a = 0; a < active.size(); ++a) active_points.row(a) = x.row(active[a]);
+          source_tree.emplace(active_points);
+        }
+        const int a = source_tree->nearest(y.data());
+        return a < 0 ? -1 : active[a];
+      };
+      reverse_points.setZero();
       reverse_weight.setZero();
-      // As many target points as active vertices take part: the same stride on both sides.
-      for (Eigen::Index j = 0; j < target_points.rows(); j += std::max(1, options.stride)) {
+      for (size_t r = 0; r < reverse_targets.size(); ++r) {
+        const int j = reverse_targets[r];
         const Eigen::Vector3d yj = target_points.row(j).transpose();
-        const int a = source_tree.nearest(yj.data());
-        if (a < 0) continue;
-        const int i = active[a];
+        const Eigen::Vector3d nj = target_normals.row(j).transpose();
+        // The nearest moved vertex whatever its normal (then checked), as the tree gives it.
+        int i = reverse_walk ? reverse_nearest[r] : -1;
+        i = i >= 0 ? descend_to_nearest(x, normals, source_adjacency, i, yj, nj, -2.0).first
+                   : tree_nearest(yj);
+        reverse_nearest[r] = i;
+        if (i < 0) continue;
         if ((yj - x.row(i).transpose()).norm() > max_d) continue;
-        if (target_normals.row(j).dot(normals.row(i)) < options.min_normal_dot) continue;
-        reverse_sum.row(i) += yj.transpose();
+        if (nj.dot(normals.row(i)) < options.min_normal_dot) continue;
+        reverse_points.row(i) += yj.transpose();
         reverse_weight[i] += 1;
       }
       for (int i : active)
         if (reverse_weight[i] > 0) {
-          reverse_points.row(i) = reverse_sum.row(i) / reverse_weight[i];
+          reverse_points.row(i) /= reverse_weight[i];
           reverse_weight[i] *= options.reverse_weight;
         }
       fit({{&closest, &closest_weight},

@@ -40,7 +40,10 @@ struct RegistrationOptions {
   // From the second step on, find a vertex's closest compatible target point by walking
   // the target's edges from the last one instead of querying the tree (targets with
   // adjacency only). Measured on the crane's 174 pairs: the same mean error, 10 % less
-  // time per frame.
+  // time per frame. With stride 1 the reverse pairs likewise walk the moved source's edges
+  // from each target point's last nearest vertex, instead of a tree of the moved source
+  // per step: the crane's rig round 20 % faster (43-46 -> 35-38 s, interleaved), skinning
+  // RMSE 1.512 -> 1.510 %; CesiumMan 0.476 -> 0.477 % (given skeleton), 1.151 -> 1.156 %.
   bool walk_closest_points = true;
   // Weight of the reverse pairs: every target point pulls the nearest compatible source
   // vertex towards itself, so target regions the source left uncovered draw it back (the

@@ -1,5 +1,6 @@
-// Non-rigid registration: walking the target's edges for closest points must register as
-// the exact k-d tree queries do, on a bent capsule whose true correspondence is known.
+// Non-rigid registration: walking the target's edges for closest points (and the source's
+// for the reverse pairs' nearest vertices) must register as the exact k-d tree queries do,
+// on a bent capsule whose true correspondence is known.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,7 +52,8 @@ TEST(Registration, WalkingClosestPointsRegistersLikeTheTree) {
   EXPECT_LT(ta, 1.5 * tb + 1e-3);
   EXPECT_LT(ab, 0.01);
   EXPECT_NEAR(a.residual.back(), b.residual.back(), 0.25 * b.residual.back() + 1e-4);
-  // Bare points have no edges to walk: the same target without adjacency uses the tree.
+  // Bare points have no edges to walk: the same target without adjacency uses the tree
+  // for the forward pairs (the reverse pairs still walk the source, to the same vertices).
   const RegistrationTarget points_only(target.V, vertex_normals(target.V, target.F));
   const auto c = register_nonrigid(source, graph, points_only, target.V, trust, sqrt_area, walk);
   EXPECT_EQ((c.deformed - b.deformed).cwiseAbs().maxCoeff(), 0.0);
