@@ -379,10 +379,7 @@ Rig rig_with_rounds(const SourceResult& source,
     const std::string prefix = "rig round " + std::to_string(round) + ": ";
     const auto start = std::chrono::steady_clock::now();
     frames = register_frames_to_rig(source, rig, frames, options, cancel, progress);
-    if (timings_ms)
-      (*timings_ms)[prefix + "registration"] =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count();
+    if (timings_ms) (*timings_ms)[prefix + "registration"] = elapsed_ms(start);
     if (progress) progress({"rig", 0, 1});
     if (fit_history) fit_history->clear();
     std::map<std::string, double> round_timings;

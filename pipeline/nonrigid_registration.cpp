@@ -230,11 +230,9 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
   Eigen::VectorXd closest_weight(n), prior_weight(n);
   Vertices reverse_points(n, 3);
   Eigen::VectorXd reverse_weight = Eigen::VectorXd::Zero(n);
-  // The reverse pairs' target points (the same stride as the source's active vertices).
+  // The reverse pairs' target points: every stride-th, as for the source's active vertices.
   const int stride = std::max(1, options.stride);
-  std::vector<int> reverse_targets;
-  for (Eigen::Index j = 0; j < target_points.rows(); j += stride)
-    reverse_targets.push_back(static_cast<int>(j));
+  const Eigen::Index reverse_count = (target_points.rows() + stride - 1) / stride;
   // With every vertex active, a target point's nearest source vertex is found by walking
   // the source's edges from the last step's, as the forward pairs walk the target's: a
   // k-d tree of the moved source per step cost more than the rest of the step.
@@ -242,7 +240,7 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
       options.reverse_weight > 0 && options.walk_closest_points && stride == 1;
   const VertexAdjacency source_adjacency =
       reverse_walk ? vertex_adjacency(n, source.F) : VertexAdjacency{};
-  std::vector<int> reverse_nearest(reverse_targets.size(), -1);
+  std::vector<int> reverse_nearest(reverse_count, -1);
   std::vector<int> idx;
   std::vector<double> d2;
   const VertexAdjacency& adjacency = target.adjacency;
@@ -312,8 +310,8 @@ RegistrationResult register_nonrigid(const Mesh& source, const DeformationGraph&
       };
       reverse_points.setZero();
       reverse_weight.setZero();
-      for (size_t r = 0; r < reverse_targets.size(); ++r) {
-        const int j = reverse_targets[r];
+      for (Eigen::Index r = 0; r < reverse_count; ++r) {
+        const Eigen::Index j = r * stride;
         const Eigen::Vector3d yj = target_points.row(j).transpose();
         const Eigen::Vector3d nj = target_normals.row(j).transpose();
         // The nearest moved vertex whatever its normal (then checked), as the tree gives it.

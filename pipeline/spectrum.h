@@ -35,7 +35,7 @@ struct SpectrumOptions {
   int block_many_pairs = 60;
   int block_size = 4;
   // Threads for the block solver's products with its basis (split by rows; 0: every
-  // core). They bound its time, and two cores read the basis nearly twice as fast. Work
+  // core). They bound its time; on two cores they ran 1.5x faster (spectrum.cpp). Work
   // that already runs meshes in parallel (the pipeline's frames) passes 1.
   int threads = 0;
   // Krylov subspace dimension; 0 picks min(n, 2k + 1) (measured fastest at k = 100,
