@@ -7,7 +7,7 @@
 namespace bsc {
 namespace {
 
-// Vertices whose largest weight is on each joint.
+// Vertices whose largest weight is on each joint (or on one of its helper bones).
 std::vector<std::vector<int>> dominant_regions(const Rig& rig) {
   std::vector<std::vector<int>> region(rig.skeleton.size());
   const auto& W = rig.weights;
@@ -15,7 +15,10 @@ std::vector<std::vector<int>> dominant_regions(const Rig& rig) {
     int best = 0;
     for (int k = 1; k < kMaxInfluences; ++k)
       if (W.weights(i, k) > W.weights(i, best)) best = k;
-    if (W.weights(i, best) > 0) region[W.joints(i, best)].push_back(i);
+    if (!(W.weights(i, best) > 0)) continue;
+    // A helper bone's vertices belong to the skeleton joint it hangs below.
+    const int j = W.joints(i, best);
+    region[rig.skeleton.joints[j].helper ? rig.skeleton.joints[j].parent : j].push_back(i);
   }
   return region;
 }
@@ -80,7 +83,14 @@ std::string unique_end_name(const std::string& joint_name, std::set<std::string>
 BoneLayout bone_layout(const Rig& rig) {
   const Skeleton& skeleton = rig.skeleton;
   const int J = skeleton.size();
-  const auto children = skeleton.children();
+  // Helper bones hang below skeleton joints but do not steer their bones: a skeleton
+  // joint aims at its skeleton children only, and a helper keeps its parent's orientation
+  // and gets no end.
+  auto children = skeleton.children();
+  for (auto& list : children)
+    list.erase(
+        std::remove_if(list.begin(), list.end(), [&](int c) { return skeleton.joints[c].helper; }),
+        list.end());
   double scale = rig.bind_mesh.num_vertices() > 0 ? bounding_box(rig.bind_mesh.V).diagonal() : 0;
   if (!(scale > 0)) scale = J > 0 ? bounding_box(skeleton.positions()).diagonal() : 0;
   if (!(scale > 0)) scale = 1;
@@ -92,7 +102,7 @@ BoneLayout bone_layout(const Rig& rig) {
   for (const auto& joint : skeleton.joints) used.insert(joint.name);
   std::vector<int> end_of(J, -1);
   for (int j = 0; j < J; ++j) {
-    if (!children[j].empty()) continue;
+    if (!children[j].empty() || skeleton.joints[j].helper) continue;
     end_of[j] = static_cast<int>(layout.ends.size());
     layout.ends.push_back(
         {j, unique_end_name(skeleton.joints[j].name, used), leaf_end(rig, j, region[j], scale)});

@@ -196,6 +196,12 @@ void add_skeleton(const Rig& rig, const BoneLayout& layout, BufferBuilder& b) {
     node.name = display_name(joint.name, j);
     node.translation = vec(local.translation);
     node.rotation = vec(local.rotation);
+    if (joint.helper) {
+      // Read back by gltf_import: a helper bone is no joint of the skeleton.
+      tinygltf::Value::Object extras;
+      extras["bsc_helper"] = tinygltf::Value(true);
+      node.extras = tinygltf::Value(extras);
+    }
     model.nodes.push_back(node);
     skin.joints.push_back(j);
     append_matrix(inverse_bind, bind.inverse());

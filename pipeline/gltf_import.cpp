@@ -37,7 +37,8 @@ class Reader {
     // bound its elements; a view-less accessor is all zeros and may not be absurdly long).
     constexpr size_t kMaxElements = size_t{1} << 26;
     if (a.count > kMaxElements)
-      fail("accessor " + std::to_string(index) + " declares " + std::to_string(a.count) + " elements");
+      fail("accessor " + std::to_string(index) + " declares " + std::to_string(a.count) +
+           " elements");
     std::vector<double> out(a.count * components, 0.0);
     if (a.bufferView < 0) return out;  // all zeros, as the specification says
     if (a.bufferView >= static_cast<int>(model_.bufferViews.size()))
@@ -273,6 +274,9 @@ Rig import_rig_gltf(const std::filesystem::path& path) {
     Joint joint;
     joint.name = model.nodes[skeleton_nodes[j]].name;
     joint.parent = joint_ancestor(skeleton_nodes[j]);
+    const auto& extras = model.nodes[skeleton_nodes[j]].extras;
+    joint.helper = extras.IsObject() && extras.Has("bsc_helper") &&
+                   extras.Get("bsc_helper").IsBool() && extras.Get("bsc_helper").Get<bool>();
     if (!ibm.empty()) {
       Eigen::Matrix4d m;
       for (int c = 0; c < 4; ++c)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "correspondence.h"
+#include "helper_bones.h"
 #include "joint_pivots.h"
 #include "parallel.h"
 #include "rig.h"
@@ -44,6 +45,13 @@ struct JobOptions {
   // Refine weights and transforms against the whole sequence (assemble_rig).
   bool refine_rig = true;
   RigRefineOptions refine;
+  // Helper bones (helper_bones.h) added to the refined rig, fitted to the frames' surfaces
+  // (per_region 0: none); also in the rigs a round follows, whose skinning is the round's
+  // prior. bsc rig, skinning RMSE with and without: crane, 175 frames 1.392 / 1.510 % (the
+  // skeletons' CV and inside rate unchanged or better; +8 s wall); crane as half its points
+  // 1.714 / 1.80 %; CesiumMan with its given skeleton 0.431 / 0.477 %, extracted 0.999 /
+  // 1.140 %. With the true correspondence (rigexp): 0.978 -> 0.470 %.
+  HelperBoneOptions helper_bones;
   // What the rig is fitted to, per source vertex: the target vertex the final map gives
   // it, or its position on the registered (aligned) source. The final map is a min-cost
   // flow that shares the target's vertices out evenly, which undoes much of the

@@ -36,14 +36,14 @@ struct RigidTransform {
 };
 
 struct RigFrame {
-  std::string file;                     // the input frame's path
-  std::vector<RigidTransform> global;   // G_j(t) per joint, as in the header comment
+  std::string file;                    // the input frame's path
+  std::vector<RigidTransform> global;  // G_j(t) per joint, as in the header comment
 };
 
 struct Rig {
   std::string source_file;
-  Mesh bind_mesh;                       // the source mesh, in the source file's vertex order
-  Skeleton skeleton;                    // bind positions p_j, names, parents
+  Mesh bind_mesh;     // the source mesh, in the source file's vertex order
+  Skeleton skeleton;  // bind positions p_j, names, parents
   SkinWeights weights;
   std::vector<RigFrame> frames;
   double fps = 30.0;
@@ -56,6 +56,9 @@ std::vector<RigidTransform> local_transforms(const Skeleton& skeleton,
 
 // Linear blend skinning of the bind mesh by one frame's global transforms.
 Vertices skin_vertices(const Rig& rig, const std::vector<RigidTransform>& global);
+// The same for bind positions, a skeleton and weights that are not (yet) a Rig.
+Vertices skin_vertices(const Vertices& bind_V, const Skeleton& skeleton, const SkinWeights& weights,
+                       const std::vector<RigidTransform>& global);
 
 // Checks shapes and invariants (weights normalised, indices in range, one transform per
 // joint per frame). Returns an empty string when valid.

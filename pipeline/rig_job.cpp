@@ -191,15 +191,16 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     size_t r = 0;
     for (size_t k = 0; k < frames.size() && r < rig.frames.size(); ++k) {
       if (!frames[k]->ok() || frames[k]->global.empty()) continue;
-      Vertices P(rig.skeleton.size(), 3);
-      for (int j = 0; j < rig.skeleton.size(); ++j)
-        P.row(j) = rig.frames[r].global[j].translation.transpose();
+      // The skeleton's joints only: helper bones are no joints of the skeleton.
+      Vertices P(rig.skeleton.skeleton_size(), 3);
+      for (int j = 0; j < P.rows(); ++j) P.row(j) = rig.frames[r].global[j].translation.transpose();
       rig_joints[k] = std::move(P);
       ++r;
     }
   }
+  const Skeleton rig_skeleton = rig.skeleton.without_helpers();
   const auto skeletons =
-      skeletons_json(*source, frames, &rig_joints, write_rig_joints ? &rig.skeleton : nullptr);
+      skeletons_json(*source, frames, &rig_joints, write_rig_joints ? &rig_skeleton : nullptr);
   auto report = report_json(*source, frames, options, wall, fit_history);
   {
     // Figures of the skeletons as written: bone-length variation and inside rate.
@@ -229,6 +230,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     report["quality"]["bone_length_cv_mean"] = cv.mean_cv;
     report["quality"]["bone_length_cv_max"] = cv.max_cv;
     report["quality"]["inside_rate"] = inside_rate;
+    report["quality"]["helper_bones"] = rig.skeleton.size() - rig.skeleton.skeleton_size();
   }
   lap("written skeletons' figures");
   // Wall time of the job's phases (the frames' own stages are under each frame).

@@ -5,85 +5,14 @@
 #include <cmath>
 #include <memory>
 
-#include "kdtree.h"
+#include "nnls.h"
 #include "procrustes.h"
+#include "skinning.h"
+#include "surface_targets.h"
 #include "topology.h"
 
 namespace bsc {
 namespace {
-
-// Skinned position of every vertex for one frame.
-Vertices skin(const Vertices& V, const Skeleton& skeleton, const SkinWeights& w,
-              const std::vector<RigidTransform>& g) {
-  std::vector<Eigen::Matrix3d> R(g.size());
-  for (size_t j = 0; j < g.size(); ++j) R[j] = g[j].rotation.toRotationMatrix();
-  Vertices out(V.rows(), 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    Eigen::Vector3d x = Eigen::Vector3d::Zero();
-    for (int k = 0; k < kMaxInfluences; ++k) {
-      const double wk = w.weights(i, k);
-      if (wk == 0) continue;
-      const int j = w.joints(i, k);
-      x += wk * (R[j] * (V.row(i).transpose() - skeleton.joints[j].position) + g[j].translation);
-    }
-    out.row(i) = x.transpose();
-  }
-  return out;
-}
-
-double rmse(const std::vector<Vertices>& a, const std::vector<RigFitFrame>& frames) {
-  double sum = 0;
-  long count = 0;
-  for (size_t t = 0; t < frames.size(); ++t) {
-    sum += (a[t] - frames[t].targets).squaredNorm();
-    count += a[t].rows();
-  }
-  return count ? std::sqrt(sum / count) : 0.0;
-}
-
-// Non-negative least squares min |A x - b|^2, x >= 0 (Lawson-Hanson active set); A is
-// small (rows x c with c <= ~8).
-Eigen::VectorXd nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
-  const int c = static_cast<int>(A.cols());
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(c);
-  std::vector<char> passive(c, 0);
-  const Eigen::MatrixXd AtA = A.transpose() * A;
-  const Eigen::VectorXd Atb = A.transpose() * b;
-  for (int outer = 0; outer < 3 * c; ++outer) {
-    const Eigen::VectorXd grad = Atb - AtA * x;
-    int best = -1;
-    double best_value = 1e-12;
-    for (int k = 0; k < c; ++k)
-      if (!passive[k] && grad[k] > best_value) best = k, best_value = grad[k];
-    if (best < 0) break;
-    passive[best] = 1;
-    for (int inner = 0; inner < 3 * c; ++inner) {
-      std::vector<int> P;
-      for (int k = 0; k < c; ++k)
-        if (passive[k]) P.push_back(k);
-      Eigen::MatrixXd sub(P.size(), P.size());
-      Eigen::VectorXd rhs(P.size());
-      for (size_t r = 0; r < P.size(); ++r) {
-        rhs[r] = Atb[P[r]];
-        for (size_t s = 0; s < P.size(); ++s) sub(r, s) = AtA(P[r], P[s]);
-      }
-      const Eigen::VectorXd z_sub = sub.ldlt().solve(rhs);
-      if (z_sub.minCoeff() > 0) {
-        x.setZero();
-        for (size_t r = 0; r < P.size(); ++r) x[P[r]] = z_sub[r];
-        break;
-      }
-      // Step towards z until a passive variable hits zero, then drop it.
-      double alpha = 1;
-      for (size_t r = 0; r < P.size(); ++r)
-        if (z_sub[r] <= 0) alpha = std::min(alpha, x[P[r]] / std::max(x[P[r]] - z_sub[r], 1e-300));
-      for (size_t r = 0; r < P.size(); ++r) x[P[r]] += alpha * (z_sub[r] - x[P[r]]);
-      for (int k = 0; k < c; ++k)
-        if (passive[k] && x[k] <= 1e-14) passive[k] = 0, x[k] = 0;
-    }
-  }
-  return x;
-}
 
 // Transforms of one frame, bone by bone, each fitted to what the other bones leave
 // unexplained (SSDR); an articulated bone turns about where its parent carries its joint,
@@ -95,7 +24,7 @@ void fit_bones_one_by_one(const Vertices& V, const Skeleton& skeleton, const Ski
                           const RigRefineOptions& options) {
   const int n = static_cast<int>(V.rows());
   auto& g = frame.global;
-  Vertices current = skin(V, skeleton, weights, g);
+  Vertices current = skin_vertices(V, skeleton, weights, g);
   for (int j : order) {
     // Vertices influenced by j, their weight and residual target for bone j alone.
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
@@ -182,7 +111,7 @@ void fit_articulated_frame(const Vertices& V, const Skeleton& skeleton, const Sk
   auto& g = frame.global;
   std::vector<Eigen::Matrix3d> R(J);
   for (int j = 0; j < J; ++j) R[j] = g[j].rotation.toRotationMatrix();
-  Vertices current = skin(V, skeleton, weights, g);
+  Vertices current = skin_vertices(V, skeleton, weights, g);
   // Per vertex: the part of its skinned position its subtree drives, and that share.
   Vertices driven(n, 3);
   Eigen::VectorXd share(n);
@@ -283,6 +212,25 @@ void fit_articulated_frame(const Vertices& V, const Skeleton& skeleton, const Sk
 
 }  // namespace
 
+double rmse_to_targets(const std::vector<Vertices>& a, const std::vector<RigFitFrame>& frames) {
+  double sum = 0;
+  long count = 0;
+  for (size_t t = 0; t < frames.size(); ++t) {
+    sum += (a[t] - frames[t].targets).squaredNorm();
+    count += a[t].rows();
+  }
+  return count ? std::sqrt(sum / count) : 0.0;
+}
+
+SurfaceTargetOptions surface_target_options(const RigRefineOptions& options) {
+  SurfaceTargetOptions out;
+  out.surface_weight = options.surface_weight;
+  out.max_distance = options.surface_max_distance;
+  out.min_normal_dot = options.surface_min_normal_dot;
+  out.walk = options.walk_closest_points;
+  return out;
+}
+
 std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, SkinWeights& weights,
                                std::vector<RigFitFrame>& frames, const RigRefineOptions& options,
                                const CancelToken* cancel) {
@@ -291,8 +239,8 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   std::vector<double> history;
   std::vector<Vertices> skinned(T);
   parallel_for(T, options.threads,
-               [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
-  history.push_back(rmse(skinned, frames));
+               [&](int t) { skinned[t] = skin_vertices(V, skeleton, weights, frames[t].global); });
+  history.push_back(rmse_to_targets(skinned, frames));
   const SkinWeights initial = weights;
   const auto order = skeleton.topological_order();
   const auto children = skeleton.children();
@@ -300,75 +248,15 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   std::vector<std::vector<char>> in_subtree(J, std::vector<char>(J, 0));
   for (int k = 0; k < J; ++k)
     for (int a = k; a >= 0; a = skeleton.joints[a].parent) in_subtree[a][k] = 1;
-  // Surfaces: closest-point search structures, and the targets the fit uses (the map's
-  // targets blended with closest surface points, recomputed every iteration).
-  const double diagonal = bounding_box(V).diagonal();
-  std::vector<std::unique_ptr<KdTree>> trees(T);
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> surface_normals(T);
-  // Per frame and vertex: the surface vertex nearest to the map target, whose normal the
-  // skinned vertex's closest point must agree with (the targets do not change: found once).
-  std::vector<std::vector<int>> reference(T);
-  // With the walk: per frame, the surface's edges, and per vertex the surface vertex its
-  // last closest point was taken from (where the next search starts).
-  std::vector<VertexAdjacency> adjacency(T);
-  std::vector<std::vector<int>> last_closest(T);
-  // Without a surface share the surfaces are not read at all.
-  const bool use_surfaces = options.surface_weight > 0;
-  parallel_for(T, options.threads, [&](int t) {
-    if (!frames[t].surface || !use_surfaces) return;
-    trees[t] = std::make_unique<KdTree>(frames[t].surface->V);
-    surface_normals[t] = vertex_normals(frames[t].surface->V, frames[t].surface->F);
-    reference[t].resize(frames[t].targets.rows());
-    for (Eigen::Index i = 0; i < frames[t].targets.rows(); ++i) {
-      const Eigen::Vector3d prior = frames[t].targets.row(i).transpose();
-      reference[t][i] = trees[t]->nearest(prior.data());
-    }
-    if (options.walk_closest_points) {
-      adjacency[t] = vertex_adjacency(frames[t].surface->num_vertices(), frames[t].surface->F);
-      last_closest[t] = reference[t];
-    }
-  });
+  // Surfaces: the targets the fit uses are the map's targets blended with closest surface
+  // points, recomputed every iteration.
+  std::vector<const Mesh*> surfaces(T);
+  std::vector<const Vertices*> map_targets(T);
+  for (int t = 0; t < T; ++t) surfaces[t] = frames[t].surface, map_targets[t] = &frames[t].targets;
+  SurfaceTargets surface_targets(surfaces, map_targets, bounding_box(V).diagonal(),
+                                 surface_target_options(options), options.threads);
   std::vector<Vertices> fit_targets(T);
-  auto update_targets = [&](int t) {
-    fit_targets[t] = frames[t].targets;
-    if (!frames[t].surface || !use_surfaces) return;
-    const Vertices x = skinned[t];
-    const auto& S = *frames[t].surface;
-    std::vector<int> idx;
-    std::vector<double> d2;
-    const double max_d = options.surface_max_distance * diagonal;
-    // The skinned normal of a vertex: the target normal it should agree with is the
-    // map target's surface normal direction, approximated by the nearest one's.
-    for (Eigen::Index i = 0; i < x.rows(); ++i) {
-      const Eigen::Vector3d xi = x.row(i).transpose();
-      const Eigen::Vector3d prior = frames[t].targets.row(i).transpose();
-      // Reference normal: the surface normal at the map target (nearest surface vertex to it).
-      const Eigen::Vector3d nref = surface_normals[t].row(reference[t][i]).transpose();
-      if (options.walk_closest_points) {
-        // The skinned vertex is near where it was (or near its map target, at first):
-        // descend from there along the surface's edges, through vertices whose normals
-        // agree with the reference, to the nearest such vertex.
-        const auto [j, best] =
-            descend_to_nearest(S.V, surface_normals[t], adjacency[t], last_closest[t][i], xi, nref,
-                               options.surface_min_normal_dot);
-        last_closest[t][i] = j;
-        idx.assign(1, j);
-        d2.assign(1, best);
-      } else {
-        trees[t]->nearest(xi.data(), 4, idx, d2);
-      }
-      for (size_t c = 0; c < idx.size(); ++c) {
-        if (std::sqrt(d2[c]) > max_d) break;
-        const Eigen::Vector3d nj = surface_normals[t].row(idx[c]).transpose();
-        if (nj.dot(nref) < options.surface_min_normal_dot) continue;
-        const Eigen::Vector3d yj = S.V.row(idx[c]).transpose();
-        const Eigen::Vector3d on_plane = xi - nj * nj.dot(xi - yj);
-        fit_targets[t].row(i) =
-            (options.surface_weight * on_plane + (1 - options.surface_weight) * prior).transpose();
-        break;
-      }
-    }
-  };
+  auto update_targets = [&](int t) { fit_targets[t] = surface_targets.targets(t, skinned[t]); };
 
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     if (cancel) cancel->throw_if_cancelled();
@@ -423,7 +311,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
       if (options.outlier_frame_ratio > 0 && T >= 3) {
         std::vector<double> residual(T);
         parallel_for(T, options.threads, [&](int t) {
-          const Vertices x = skin(V, skeleton, weights, frames[t].global);
+          const Vertices x = skin_vertices(V, skeleton, weights, frames[t].global);
           residual[t] =
               std::sqrt((x - fit_targets[t]).squaredNorm() / std::max<Eigen::Index>(1, x.rows()));
         });
@@ -472,25 +360,14 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         }
         A.row(3 * T + c).setConstant(sum_weight * scale);
         b[3 * T + c] = sum_weight * scale;
-        Eigen::VectorXd x = nnls(A, b);
-        // Keep the largest kMaxInfluences, normalise.
-        std::vector<int> idx(c);
-        for (int m = 0; m < c; ++m) idx[m] = m;
-        std::sort(idx.begin(), idx.end(), [&](int p, int q) { return x[p] > x[q]; });
-        double total = 0;
-        for (int k = 0; k < std::min(c, kMaxInfluences); ++k) total += x[idx[k]];
-        if (!(total > 0)) return;
-        weights.joints.row(i).setZero();
-        weights.weights.row(i).setZero();
-        for (int k = 0; k < std::min(c, kMaxInfluences); ++k) {
-          weights.joints(i, k) = cand[idx[k]];
-          weights.weights(i, k) = x[idx[k]] / total;
-        }
+        const Eigen::VectorXd x = nnls(A, b);
+        set_largest_influences(weights, i, cand, x);
       });
     }
-    parallel_for(T, options.threads,
-                 [&](int t) { skinned[t] = skin(V, skeleton, weights, frames[t].global); });
-    history.push_back(rmse(skinned, frames));
+    parallel_for(T, options.threads, [&](int t) {
+      skinned[t] = skin_vertices(V, skeleton, weights, frames[t].global);
+    });
+    history.push_back(rmse_to_targets(skinned, frames));
   }
   return history;
 }

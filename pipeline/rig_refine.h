@@ -10,6 +10,7 @@
 #include "parallel.h"
 #include "rig.h"
 #include "skeleton.h"
+#include "surface_targets.h"
 
 namespace bsc {
 
@@ -79,5 +80,12 @@ std::vector<double> refine_rig(const Vertices& bind_V, const Skeleton& skeleton,
                                SkinWeights& weights, std::vector<RigFitFrame>& frames,
                                const RigRefineOptions& options = {},
                                const CancelToken* cancel = nullptr);
+
+// RMS distance of skinned positions (one n x 3 per frame) from the frames' targets.
+double rmse_to_targets(const std::vector<Vertices>& skinned,
+                       const std::vector<RigFitFrame>& frames);
+
+// The surface-target part of the options.
+SurfaceTargetOptions surface_target_options(const RigRefineOptions& options);
 
 }  // namespace bsc

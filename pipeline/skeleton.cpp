@@ -10,6 +10,18 @@
 
 namespace bsc {
 
+int Skeleton::skeleton_size() const {
+  int n = 0;
+  while (n < size() && !joints[n].helper) ++n;
+  return n;
+}
+
+Skeleton Skeleton::without_helpers() const {
+  Skeleton out;
+  out.joints.assign(joints.begin(), joints.begin() + skeleton_size());
+  return out;
+}
+
 std::vector<int> Skeleton::parents() const {
   std::vector<int> p;
   p.reserve(joints.size());

@@ -15,6 +15,9 @@ struct Joint {
   std::string name;
   int parent = -1;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  // A helper bone (helper_bones.h): it drives skin but is not part of the skeleton
+  // (not in skeletons.json, not drawn, no bone length of its own).
+  bool helper = false;
 };
 
 struct Skeleton {
@@ -24,6 +27,11 @@ struct Skeleton {
   // Joint positions as rows.
   Vertices positions() const;
   void set_positions(const Vertices& P);
+  // Joints that are not helper bones. Helpers come after them (helper_bones.h), so these
+  // are joints 0 .. skeleton_size() - 1.
+  int skeleton_size() const;
+  // The skeleton without its helper bones.
+  Skeleton without_helpers() const;
   // Children lists and a root-first order (every parent before its children).
   std::vector<std::vector<int>> children() const;
   std::vector<int> topological_order() const;

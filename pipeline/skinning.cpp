@@ -12,7 +12,8 @@
 namespace bsc {
 namespace {
 
-double point_segment_distance2(const Eigen::Vector3d& x, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+double point_segment_distance2(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -26,7 +27,8 @@ struct Segment {
 
 }  // namespace
 
-std::vector<int> bone_regions(const Vertices& V, const Skeleton& skeleton, const std::vector<int>& vertex_joint) {
+std::vector<int> bone_regions(const Vertices& V, const Skeleton& skeleton,
+                              const std::vector<int>& vertex_joint) {
   const int J = skeleton.size();
   const auto children = skeleton.children();
   // Segments touching each joint: its outgoing bones and its incoming bone.
@@ -37,7 +39,8 @@ std::vector<int> bone_regions(const Vertices& V, const Skeleton& skeleton, const
     if (children[j].empty()) {
       // A leaf owns the region past its end: a short segment continuing its bone.
       const int p = skeleton.joints[j].parent;
-      Eigen::Vector3d dir = p >= 0 ? Eigen::Vector3d(pj - skeleton.joints[p].position) : Eigen::Vector3d::Zero();
+      Eigen::Vector3d dir =
+          p >= 0 ? Eigen::Vector3d(pj - skeleton.joints[p].position) : Eigen::Vector3d::Zero();
       segments.push_back({j, pj, pj + 0.25 * dir});
       touching[j].push_back(static_cast<int>(segments.size()) - 1);
       continue;
@@ -100,15 +103,35 @@ SkinWeights top_influences(const Eigen::MatrixXd& dense, double min_relative_wei
   return w;
 }
 
+bool set_largest_influences(SkinWeights& weights, int vertex, const std::vector<int>& joints,
+                            const Eigen::VectorXd& values) {
+  const int c = static_cast<int>(joints.size());
+  std::vector<int> idx(c);
+  for (int m = 0; m < c; ++m) idx[m] = m;
+  std::sort(idx.begin(), idx.end(), [&](int p, int q) { return values[p] > values[q]; });
+  double total = 0;
+  for (int k = 0; k < std::min(c, kMaxInfluences); ++k) total += values[idx[k]];
+  if (!(total > 0)) return false;
+  weights.joints.row(vertex).setZero();
+  weights.weights.row(vertex).setZero();
+  for (int k = 0; k < std::min(c, kMaxInfluences); ++k) {
+    weights.joints(vertex, k) = joints[idx[k]];
+    weights.weights(vertex, k) = values[idx[k]] / total;
+  }
+  return true;
+}
+
 Eigen::MatrixXd dense_weights(const SkinWeights& weights, int num_joints) {
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(weights.num_vertices(), num_joints);
   for (int i = 0; i < weights.num_vertices(); ++i)
-    for (int k = 0; k < kMaxInfluences; ++k) dense(i, weights.joints(i, k)) += weights.weights(i, k);
+    for (int k = 0; k < kMaxInfluences; ++k)
+      dense(i, weights.joints(i, k)) += weights.weights(i, k);
   return dense;
 }
 
-SkinWeights skin_weights_by_diffusion(const Vertices& V, const Faces& F, const std::vector<int>& region,
-                                      int num_joints, const SkinningOptions& options) {
+SkinWeights skin_weights_by_diffusion(const Vertices& V, const Faces& F,
+                                      const std::vector<int>& region, int num_joints,
+                                      const SkinningOptions& options) {
   const Eigen::Index n = V.rows();
   Eigen::MatrixXd onehot = Eigen::MatrixXd::Zero(n, num_joints);
   for (Eigen::Index i = 0; i < n; ++i) onehot(i, region[i]) = 1.0;
@@ -119,7 +142,8 @@ SkinWeights skin_weights_by_diffusion(const Vertices& V, const Faces& F, const s
   const double sigma = options.smoothing * std::sqrt(mass.sum());
   const SparseMatrix A = diagonal_matrix(mass) + (0.5 * sigma * sigma) * L;
   SparseCholesky solver(A);
-  if (!solver.ok()) throw std::runtime_error("skinning: the diffusion system could not be factorised");
+  if (!solver.ok())
+    throw std::runtime_error("skinning: the diffusion system could not be factorised");
   const Eigen::MatrixXd rhs = mass.asDiagonal() * onehot;
   const Eigen::MatrixXd W = solver.solve(rhs);
   return top_influences(W, options.min_relative_weight);

@@ -105,6 +105,59 @@ TEST(GltfExport, GltfAndBinRoundTripKeepsTheRig) {
   expect_same_rig(rig, import_rig_gltf(dir / "my rig.gltf"), 1e-6);
 }
 
+// Helper bones (helper_bones.h) come back as helpers, after the skeleton's joints, and get
+// no end of their own; the skeleton's bones still aim at their skeleton children.
+TEST(GltfExport, HelperBonesRoundTripAsHelpersWithoutEnds) {
+  test::TempDir dir;
+  Rig rig = test::capsule_chain_rig(5, 12);
+  const int J = rig.skeleton.size();
+  const BoneLayout plain = bone_layout(rig);
+  Joint helper;
+  helper.name = "j2_helper_0";
+  helper.parent = 2;
+  helper.helper = true;
+  helper.position = rig.skeleton.joints[2].position + Eigen::Vector3d(0.05, 0, 0);
+  rig.skeleton.joints.push_back(helper);
+  for (auto& frame : rig.frames) {
+    const RigidTransform& carrier = frame.global[2];
+    RigidTransform g;
+    g.rotation =
+        carrier.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+    g.translation = carrier.apply(helper.position - rig.skeleton.joints[2].position);
+    frame.global.push_back(g);
+  }
+  int shared = 0;
+  for (int i = 0; i < rig.weights.num_vertices(); ++i)
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      if (rig.weights.joints(i, k) != 2 || rig.weights.weights(i, k) <= 0) continue;
+      // The helper takes the smallest other slot, and half of joint 2's weight with it.
+      int slot = k == 0 ? 1 : 0;
+      for (int s = 0; s < kMaxInfluences; ++s)
+        if (s != k && rig.weights.weights(i, s) < rig.weights.weights(i, slot)) slot = s;
+      const double total = rig.weights.weights(i, k) + rig.weights.weights(i, slot);
+      rig.weights.joints(i, slot) = J;
+      rig.weights.weights(i, slot) = 0.5 * total;
+      rig.weights.weights(i, k) = 0.5 * total;
+      ++shared;
+      break;
+    }
+  ASSERT_GT(shared, 10);
+  ASSERT_EQ(validate_rig(rig), "");
+  export_rig_gltf(rig, dir / "rig.glb");
+  const Rig back = import_rig_gltf(dir / "rig.glb");
+  expect_same_rig(rig, back, 1e-6);
+  EXPECT_EQ(back.skeleton.skeleton_size(), J);
+  for (int j = 0; j < back.skeleton.size(); ++j)
+    EXPECT_EQ(back.skeleton.joints[j].helper, j >= J) << j;
+  const BoneLayout layout = bone_layout(rig);
+  ASSERT_EQ(layout.ends.size(), plain.ends.size());
+  for (size_t e = 0; e < layout.ends.size(); ++e)
+    EXPECT_EQ(layout.ends[e].joint, plain.ends[e].joint);
+  for (int j = 0; j < J; ++j)
+    EXPECT_LE(layout.bind_rotation[j].angularDistance(plain.bind_rotation[j]), 1e-12) << j;
+  EXPECT_LE(layout.bind_rotation[J].angularDistance(layout.bind_rotation[2]), 1e-12);
+}
+
 TEST(GltfExport, LargeTreesRoundTripWithByteAndShortJoints) {
   test::TempDir dir;
   for (int depth : {7, 8}) {  // 127 joints (+64 ends: bytes), 255 joints (+128 ends: shorts)

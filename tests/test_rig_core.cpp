@@ -8,6 +8,7 @@
 #include <random>
 
 #include "bone_transforms.h"
+#include "helper_bones.h"
 #include "job.h"
 #include "joint_pivots.h"
 #include "joints_inside.h"
@@ -355,6 +356,71 @@ TEST(RigRefine, TheSurfaceShareUndoesOffSurfaceNoiseByWalkOrTree) {
   EXPECT_LT(e_walk, 0.8 * e_none) << e_none << " " << e_walk;
   EXPECT_LT(e_tree, 0.8 * e_none) << e_none << " " << e_tree;
   EXPECT_NEAR(e_walk, e_tree, 0.1 * e_none);
+}
+
+// Frames the skeleton cannot follow: the arm bends, and one side of its lower half swells
+// out by a different amount in every frame (a muscle, loose cloth). Helper bones take that
+// up, fitted to the frames' surfaces; the skeleton's joints and transforms stay as they were.
+TEST(HelperBones, TakeUpWhatTheSkeletonCannotAndLeaveTheSkeletonAlone) {
+  const Arm arm = make_arm();
+  const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
+  const Rig truth = smooth_arm_rig(arm, region);
+  const int T = 8;
+  std::vector<Mesh> surfaces(T);
+  std::vector<RigFitFrame> frames(T);
+  for (int t = 0; t < T; ++t) {
+    const auto g = bent_arm_pose(arm, axis_angle(12.0 * t, {0, 0, 1}));
+    Vertices V = skin_vertices(truth, g);
+    const double swell = 0.06 * ((t % 3) - 1);
+    for (int i = 0; i < V.rows(); ++i)
+      if (arm.mesh.V(i, 1) < 0.9 && arm.mesh.V(i, 0) > 0)
+        V(i, 0) += swell * arm.mesh.V(i, 0) / 0.15;
+    surfaces[t].V = V;
+    surfaces[t].F = arm.mesh.F;
+    frames[t].targets = V;
+    frames[t].surface = &surfaces[t];
+    frames[t].joints.resize(3, 3);
+    for (int j = 0; j < 3; ++j) frames[t].joints.row(j) = g[j].translation.transpose();
+    frames[t].global = g;
+  }
+  Rig rig = truth;
+  auto error = [&] {
+    double squared = 0;
+    long count = 0;
+    for (int t = 0; t < T; ++t) {
+      squared += (skin_vertices(rig, frames[t].global) - surfaces[t].V).squaredNorm();
+      count += surfaces[t].num_vertices();
+    }
+    return std::sqrt(squared / count);
+  };
+  const double before = error();
+  const auto skeleton_transforms = frames;
+  HelperBoneOptions options;
+  options.min_region_vertices = 10;
+  const auto history = add_helper_bones(arm.mesh.V, rig.skeleton, rig.weights, frames, options);
+  ASSERT_EQ(history.size(), static_cast<size_t>(options.iterations + 1));
+  rig.frames.clear();
+  for (const auto& f : frames) rig.frames.push_back({"", f.global});
+  EXPECT_EQ(validate_rig(rig), "");
+  ASSERT_GT(rig.skeleton.size(), 3);
+  EXPECT_EQ(rig.skeleton.skeleton_size(), 3);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(rig.skeleton.joints[j].name, arm.skeleton.joints[j].name);
+    EXPECT_EQ(rig.skeleton.joints[j].parent, arm.skeleton.joints[j].parent);
+    EXPECT_EQ(rig.skeleton.joints[j].position, arm.skeleton.joints[j].position);
+    for (int t = 0; t < T; ++t) {
+      EXPECT_EQ(frames[t].global[j].translation, skeleton_transforms[t].global[j].translation);
+      EXPECT_EQ(frames[t].global[j].rotation.coeffs(),
+                skeleton_transforms[t].global[j].rotation.coeffs());
+    }
+  }
+  for (int j = 3; j < rig.skeleton.size(); ++j) {
+    EXPECT_TRUE(rig.skeleton.joints[j].helper);
+    EXPECT_GE(rig.skeleton.joints[j].parent, 0);
+    EXPECT_LT(rig.skeleton.joints[j].parent, 3);
+  }
+  const double after = error();
+  EXPECT_LT(after, 0.5 * before) << before << " -> " << after;
 }
 
 // The arm's middle joint put off its true pivot (0, 1, 0); frames turn the upper half

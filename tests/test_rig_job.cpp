@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gltf_import.h"
 #include "test_support.h"
 
 namespace bsc {
@@ -52,6 +53,14 @@ TEST(RigJob, BundledWalkGivesOneConsistentSkeletonAndARigThatReproducesIt) {
   ASSERT_GE(joints, 15u);
   ASSERT_EQ(skeletons["frames"].size(), 8u);
   for (const auto& frame : skeletons["frames"]) ASSERT_EQ(frame["positions"].size(), joints);
+  // rig.glb's skin: the skeleton's joints in the same order, then its helper bones.
+  const Rig rig = import_rig_gltf(out / "rig.glb");
+  ASSERT_EQ(rig.skeleton.skeleton_size(), static_cast<int>(joints));
+  EXPECT_GT(rig.skeleton.size(), static_cast<int>(joints)) << "helper bones by default";
+  for (size_t j = 0; j < joints; ++j) {
+    EXPECT_EQ(rig.skeleton.joints[j].name, skeletons["joints"][j]["name"].get<std::string>());
+    EXPECT_EQ(rig.skeleton.joints[j].parent, skeletons["joints"][j]["parent"].get<int>());
+  }
 
   // The transferred joints (group centroids carried through the map) are inside every frame.
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));

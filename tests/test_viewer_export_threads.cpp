@@ -52,7 +52,9 @@ TEST(ViewerExport, WritesTheReadyFramesInTheBackground) {
   EXPECT_NE(exporter.status().find("2 frames"), std::string::npos) << exporter.status();
   const Rig rig = import_rig_gltf(out);
   EXPECT_EQ(rig.frames.size(), 2u);
-  EXPECT_EQ(rig.skeleton.size(), p.source->skeleton.size());
+  // The source's skeleton, and helper bones after it (read back as helpers).
+  EXPECT_EQ(rig.skeleton.skeleton_size(), p.source->skeleton.size());
+  EXPECT_EQ(rig.skeleton.without_helpers().parents(), p.source->skeleton.parents());
   EXPECT_EQ(rig.bind_mesh.num_vertices(), p.source->mesh.num_vertices());
 }
 

@@ -25,6 +25,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
     long long max_vertices = kDefaultMaxVertices;
     std::string joint_pivots = "extracted";
     int rig_rounds = JobOptions{}.rig_rounds;
+    int helper_bones = JobOptions{}.helper_bones.per_region;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")
@@ -56,6 +57,11 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
                   "Times every frame is registered again from the assembled rig and the rig "
                   "assembled again (0: none; each round costs about 0.3 s of CPU per frame)")
       ->check(CLI::Range(0, 10));
+  cmd->add_option(
+         "--helper-bones", o->helper_bones,
+         "Helper bones per skeleton region added to the rig.glb skin (free bones fitted to "
+         "the frames' surfaces; skeletons.json keeps the skeleton's joints; 0: none)")
+      ->check(CLI::Range(0, 4));
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
@@ -66,6 +72,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       options.load.max_vertices = o->max_vertices;
       options.frames_as_points = o->as_points;
       options.rig_rounds = o->rig_rounds;
+      options.helper_bones.per_region = o->helper_bones;
       options.joint_pivots = o->joint_pivots == "never"    ? JobOptions::JointPivots::Never
                              : o->joint_pivots == "always" ? JobOptions::JointPivots::Always
                                                            : JobOptions::JointPivots::Extracted;
