@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <string>
 
 #include "nnls.h"
@@ -102,11 +101,12 @@ std::vector<double> add_helper_bones(const Vertices& V, Skeleton& skeleton, Skin
       if (weights.weights(i, k) > weights.weights(i, main)) main = k;
     region[weights.joints(i, main)].push_back(i);
   }
+  const int min_size = std::max(10, static_cast<int>(std::ceil(options.min_region_share * n)));
   std::vector<std::vector<int>> helpers_of(J0);  // skeleton joint -> its helpers
   std::vector<std::vector<int>> serves;          // helper -> the vertices it starts with
   for (int j = 0; j < J0; ++j) {
     if (skeleton.joints[j].helper) continue;
-    if (static_cast<int>(region[j].size()) < options.min_region_vertices) continue;
+    if (static_cast<int>(region[j].size()) < min_size) continue;
     for (auto& group : split_by_residual(region[j], residual, options.per_region)) {
       Joint helper;
       helper.name = skeleton.joints[j].name + "_helper_" + std::to_string(helpers_of[j].size());

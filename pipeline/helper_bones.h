@@ -15,9 +15,10 @@ namespace bsc {
 
 struct HelperBoneOptions {
   // Helpers per skeleton region (vertices whose main influence is that joint); a region
-  // gets them only when it has at least min_region_vertices vertices.
+  // gets them only when it holds at least this share of the vertices (and 10 of them), so
+  // that the bone count does not grow with the mesh's resolution.
   int per_region = 1;
-  int min_region_vertices = 50;
+  double min_region_share = 0.005;
   // Alternations of weights and helper transforms. Crane, 175 frames (bsc rig): skinning
   // RMSE 1.410 % with 6, 1.394 % with 10, 1.374 % with 16; each costs ~0.4 s per assembly.
   int iterations = 10;

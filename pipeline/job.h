@@ -49,7 +49,7 @@ struct JobOptions {
   // (per_region 0: none); also in the rigs a round follows, whose skinning is the round's
   // prior. bsc rig, skinning RMSE with and without: crane, 175 frames 1.392 / 1.510 % (the
   // skeletons' CV and inside rate unchanged or better; +8 s wall); crane as half its points
-  // 1.714 / 1.80 %; CesiumMan with its given skeleton 0.431 / 0.477 %, extracted 0.999 /
+  // 1.714 / 1.80 %; CesiumMan with its given skeleton 0.433 / 0.477 %, extracted 0.976 /
   // 1.140 %. With the true correspondence (rigexp): 0.978 -> 0.470 %.
   HelperBoneOptions helper_bones;
   // What the rig is fitted to, per source vertex: the target vertex the final map gives

@@ -396,7 +396,6 @@ TEST(HelperBones, TakeUpWhatTheSkeletonCannotAndLeaveTheSkeletonAlone) {
   const double before = error();
   const auto skeleton_transforms = frames;
   HelperBoneOptions options;
-  options.min_region_vertices = 10;
   const auto history = add_helper_bones(arm.mesh.V, rig.skeleton, rig.weights, frames, options);
   ASSERT_EQ(history.size(), static_cast<size_t>(options.iterations + 1));
   rig.frames.clear();
