@@ -5,7 +5,6 @@
 #include <cmath>
 #include <string>
 
-#include "nnls.h"
 #include "procrustes.h"
 #include "skinning.h"
 #include "surface_targets.h"
@@ -137,18 +136,15 @@ std::vector<double> add_helper_bones(const Vertices& V, Skeleton& skeleton, Skin
   });
 
   const SkinWeights articulated = weights;
-  std::vector<const Mesh*> surfaces(T);
-  std::vector<const Vertices*> map_targets(T);
-  for (int t = 0; t < T; ++t) surfaces[t] = frames[t].surface, map_targets[t] = &frames[t].targets;
-  SurfaceTargets surface_targets(surfaces, map_targets, bounding_box(V).diagonal(), options.surface,
-                                 options.threads);
+  SurfaceTargets surface_targets =
+      surface_targets_of(frames, bounding_box(V).diagonal(), options.surface, options.threads);
   std::vector<Vertices> fit_targets(T);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     if (cancel) cancel->throw_if_cancelled();
-    parallel_for(T, options.threads, [&](int t) {
-      if (iteration == 0) skinned[t] = skin_vertices(V, skeleton, weights, frames[t].global);
-      fit_targets[t] = surface_targets.targets(t, skinned[t]);
-    });
+    // (Before the first weight fit the helpers carry no weight: `skinned` is still the
+    // articulated rig's.)
+    parallel_for(T, options.threads,
+                 [&](int t) { fit_targets[t] = surface_targets.targets(t, skinned[t]); });
     // Weights: per vertex, its articulated influences and the helpers of their regions.
     std::vector<std::vector<Eigen::Matrix3d>> R(T, std::vector<Eigen::Matrix3d>(J));
     for (int t = 0; t < T; ++t)
@@ -163,31 +159,9 @@ std::vector<double> add_helper_bones(const Vertices& V, Skeleton& skeleton, Skin
         }
       std::sort(cand.begin(), cand.end());
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-      const int c = static_cast<int>(cand.size());
-      if (c <= 1) return;
-      Eigen::MatrixXd A(3 * T + c + 1, c);
-      Eigen::VectorXd b(3 * T + c + 1);
-      for (int t = 0; t < T; ++t) {
-        for (int m = 0; m < c; ++m) {
-          const int j = cand[m];
-          A.block<3, 1>(3 * t, m) = R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
-                                    frames[t].global[j].translation;
-        }
-        b.segment<3>(3 * t) = fit_targets[t].row(i).transpose();
-      }
-      const double scale =
-          options.weight_prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
-      A.block(3 * T, 0, c, c) = scale * Eigen::MatrixXd::Identity(c, c);
-      for (int m = 0; m < c; ++m) {
-        double w0 = 0;
-        for (int k = 0; k < kMaxInfluences; ++k)
-          if (articulated.joints(i, k) == cand[m]) w0 += articulated.weights(i, k);
-        b[3 * T + m] = scale * w0;
-      }
-      const double sum_weight = 10.0 * std::sqrt(static_cast<double>(T)) * std::max(scale, 1e-12);
-      A.row(3 * T + c).setConstant(sum_weight);
-      b[3 * T + c] = sum_weight;
-      const Eigen::VectorXd x = nnls(A, b);
+      if (cand.size() <= 1) return;
+      const Eigen::VectorXd x = fit_vertex_weights(V, i, skeleton, cand, frames, R, fit_targets, {},
+                                                   articulated, options.weight_prior);
       set_largest_influences(weights, i, cand, x);
     });
     if (cancel) cancel->throw_if_cancelled();

@@ -362,9 +362,9 @@ Rig assemble_rig(const SourceResult& source,
   if (options.refine_rig && !fit.empty() && options.helper_bones.per_region > 0) {
     HelperBoneOptions helpers = options.helper_bones;
     helpers.threads = options.threads;
-    helpers.surface.walk = options.refine.walk_closest_points;
-    helpers.surface.max_distance = options.refine.surface_max_distance;
-    helpers.surface.min_normal_dot = options.refine.surface_min_normal_dot;
+    // The refinement's surface search, with the helpers' own surface share.
+    helpers.surface = surface_target_options(options.refine);
+    helpers.surface.surface_weight = options.helper_bones.surface.surface_weight;
     for (size_t t = 0; t < fit.size(); ++t) fit[t].global = rig.frames[t].global;
     add_helper_bones(source.mesh.V, rig.skeleton, rig.weights, fit, helpers, cancel);
     for (size_t t = 0; t < fit.size(); ++t) rig.frames[t].global = std::move(fit[t].global);

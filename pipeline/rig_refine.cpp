@@ -3,13 +3,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <memory>
 
 #include "nnls.h"
 #include "procrustes.h"
 #include "skinning.h"
 #include "surface_targets.h"
-#include "topology.h"
 
 namespace bsc {
 namespace {
@@ -222,6 +220,50 @@ double rmse_to_targets(const std::vector<Vertices>& a, const std::vector<RigFitF
   return count ? std::sqrt(sum / count) : 0.0;
 }
 
+Eigen::VectorXd fit_vertex_weights(const Vertices& V, int i, const Skeleton& skeleton,
+                                   const std::vector<int>& candidates,
+                                   const std::vector<RigFitFrame>& frames,
+                                   const std::vector<std::vector<Eigen::Matrix3d>>& rotations,
+                                   const std::vector<Vertices>& fit_targets,
+                                   const std::vector<double>& frame_weight,
+                                   const SkinWeights& prior_weights, double prior) {
+  const int T = static_cast<int>(frames.size()), c = static_cast<int>(candidates.size());
+  const double sum_weight = 10.0 * std::sqrt(static_cast<double>(T));
+  Eigen::MatrixXd A(3 * T + c + 1, c);
+  Eigen::VectorXd b(3 * T + c + 1);
+  for (int t = 0; t < T; ++t) {
+    const double row_scale = frame_weight.empty() ? 1.0 : std::sqrt(frame_weight[t]);
+    for (int m = 0; m < c; ++m) {
+      const int j = candidates[m];
+      A.block<3, 1>(3 * t, m) =
+          row_scale * (rotations[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
+                       frames[t].global[j].translation);
+    }
+    b.segment<3>(3 * t) = row_scale * fit_targets[t].row(i).transpose();
+  }
+  // Prior rows: scale so that `prior` is relative to one frame's typical magnitude.
+  const double scale = prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
+  A.block(3 * T, 0, c, c) = scale * Eigen::MatrixXd::Identity(c, c);
+  for (int m = 0; m < c; ++m) {
+    double w0 = 0;
+    for (int k = 0; k < kMaxInfluences; ++k)
+      if (prior_weights.joints(i, k) == candidates[m]) w0 += prior_weights.weights(i, k);
+    b[3 * T + m] = scale * w0;
+  }
+  A.row(3 * T + c).setConstant(sum_weight * scale);
+  b[3 * T + c] = sum_weight * scale;
+  return nnls(A, b);
+}
+
+SurfaceTargets surface_targets_of(const std::vector<RigFitFrame>& frames, double diagonal,
+                                  const SurfaceTargetOptions& options, int threads) {
+  std::vector<const Mesh*> surfaces;
+  std::vector<const Vertices*> map_targets;
+  for (const auto& frame : frames)
+    surfaces.push_back(frame.surface), map_targets.push_back(&frame.targets);
+  return SurfaceTargets(std::move(surfaces), std::move(map_targets), diagonal, options, threads);
+}
+
 SurfaceTargetOptions surface_target_options(const RigRefineOptions& options) {
   SurfaceTargetOptions out;
   out.surface_weight = options.surface_weight;
@@ -250,11 +292,8 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
     for (int a = k; a >= 0; a = skeleton.joints[a].parent) in_subtree[a][k] = 1;
   // Surfaces: the targets the fit uses are the map's targets blended with closest surface
   // points, recomputed every iteration.
-  std::vector<const Mesh*> surfaces(T);
-  std::vector<const Vertices*> map_targets(T);
-  for (int t = 0; t < T; ++t) surfaces[t] = frames[t].surface, map_targets[t] = &frames[t].targets;
-  SurfaceTargets surface_targets(surfaces, map_targets, bounding_box(V).diagonal(),
-                                 surface_target_options(options), options.threads);
+  SurfaceTargets surface_targets = surface_targets_of(
+      frames, bounding_box(V).diagonal(), surface_target_options(options), options.threads);
   std::vector<Vertices> fit_targets(T);
   auto update_targets = [&](int t) { fit_targets[t] = surface_targets.targets(t, skinned[t]); };
 
@@ -332,35 +371,9 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         std::sort(cand.begin(), cand.end());
         cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
         if (static_cast<int>(cand.size()) > options.candidates) cand.resize(options.candidates);
-        const int c = static_cast<int>(cand.size());
-        if (c <= 1) return;
-        const double prior = options.weight_prior;
-        const double sum_weight = 10.0 * std::sqrt(static_cast<double>(T));
-        Eigen::MatrixXd A(3 * T + c + 1, c);
-        Eigen::VectorXd b(3 * T + c + 1);
-        for (int t = 0; t < T; ++t)
-          for (int m = 0; m < c; ++m) {
-            const int j = cand[m];
-            A.block<3, 1>(3 * t, m) =
-                std::sqrt(frame_weight[t]) *
-                (R[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
-                 frames[t].global[j].translation);
-          }
-        for (int t = 0; t < T; ++t)
-          b.segment<3>(3 * t) = std::sqrt(frame_weight[t]) * fit_targets[t].row(i).transpose();
-        // Prior rows: scale so that `prior` is relative to one frame's typical magnitude.
-        const double scale =
-            prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
-        A.block(3 * T, 0, c, c) = scale * Eigen::MatrixXd::Identity(c, c);
-        for (int m = 0; m < c; ++m) {
-          double w0 = 0;
-          for (int k = 0; k < kMaxInfluences; ++k)
-            if (initial.joints(i, k) == cand[m]) w0 += initial.weights(i, k);
-          b[3 * T + m] = scale * w0;
-        }
-        A.row(3 * T + c).setConstant(sum_weight * scale);
-        b[3 * T + c] = sum_weight * scale;
-        const Eigen::VectorXd x = nnls(A, b);
+        if (cand.size() <= 1) return;
+        const Eigen::VectorXd x = fit_vertex_weights(V, i, skeleton, cand, frames, R, fit_targets,
+                                                     frame_weight, initial, options.weight_prior);
         set_largest_influences(weights, i, cand, x);
       });
     }

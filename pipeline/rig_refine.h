@@ -85,6 +85,24 @@ std::vector<double> refine_rig(const Vertices& bind_V, const Skeleton& skeleton,
 double rmse_to_targets(const std::vector<Vertices>& skinned,
                        const std::vector<RigFitFrame>& frames);
 
+// One vertex's weights over `candidates` (non-negative, one per candidate; not yet
+// normalised): least squares of skinning vertex i with every frame's transforms onto its
+// fit target (frame t's rows scaled by sqrt(frame_weight[t]); empty: all 1), with a
+// sum-to-one row and a pull towards its weights in `prior_weights` of `prior`, relative to
+// one frame's data term. rotations[t][j]: frames[t].global[j]'s rotation matrix.
+Eigen::VectorXd fit_vertex_weights(const Vertices& bind_V, int i, const Skeleton& skeleton,
+                                   const std::vector<int>& candidates,
+                                   const std::vector<RigFitFrame>& frames,
+                                   const std::vector<std::vector<Eigen::Matrix3d>>& rotations,
+                                   const std::vector<Vertices>& fit_targets,
+                                   const std::vector<double>& frame_weight,
+                                   const SkinWeights& prior_weights, double prior);
+
+// Surface targets (surface_targets.h) over the frames' surfaces and map targets; the frames
+// must outlive it.
+SurfaceTargets surface_targets_of(const std::vector<RigFitFrame>& frames, double diagonal,
+                                  const SurfaceTargetOptions& options, int threads);
+
 // The surface-target part of the options.
 SurfaceTargetOptions surface_target_options(const RigRefineOptions& options);
 
