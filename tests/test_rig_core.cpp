@@ -420,6 +420,26 @@ TEST(HelperBones, TakeUpWhatTheSkeletonCannotAndLeaveTheSkeletonAlone) {
   }
   const double after = error();
   EXPECT_LT(after, 0.5 * before) << before << " -> " << after;
+
+  // Two per region (`--helper-bones 2`): each region's vertices split by their residual
+  // motion; at most two helpers below any joint, and still far closer than the skeleton.
+  Rig two = truth;
+  std::vector<RigFitFrame> frames_two = skeleton_transforms;
+  options.per_region = 2;
+  add_helper_bones(arm.mesh.V, two.skeleton, two.weights, frames_two, options);
+  for (const auto& f : frames_two) two.frames.push_back({"", f.global});
+  EXPECT_EQ(validate_rig(two), "");
+  EXPECT_GT(two.skeleton.size(), rig.skeleton.size());
+  std::vector<int> below(3, 0);
+  for (int j = 3; j < two.skeleton.size(); ++j) ++below[two.skeleton.joints[j].parent];
+  for (int j = 0; j < 3; ++j) EXPECT_LE(below[j], 2) << j;
+  double squared = 0;
+  long count = 0;
+  for (int t = 0; t < T; ++t) {
+    squared += (skin_vertices(two, two.frames[t].global) - surfaces[t].V).squaredNorm();
+    count += surfaces[t].num_vertices();
+  }
+  EXPECT_LT(std::sqrt(squared / count), 0.5 * before) << before;
 }
 
 // The arm's middle joint put off its true pivot (0, 1, 0); frames turn the upper half
