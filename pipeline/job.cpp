@@ -238,7 +238,7 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
 std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
     const SourceResult& source, const Rig& rig,
     const std::vector<std::shared_ptr<const FrameResult>>& frames, const JobOptions& options,
-    const CancelToken& cancel, const ProgressCallback& progress) {
+    const CancelToken& cancel, const ProgressCallback& progress, bool skip_placed_by_rig) {
   // rig.frames holds, in order, the frames assemble_rig used.
   std::vector<int> used;
   for (size_t k = 0; k < frames.size(); ++k)
@@ -247,11 +247,15 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
   if (used.size() != rig.frames.size())
     throw std::logic_error("register_frames_to_rig: the rig was not assembled from these frames");
   std::vector<std::shared_ptr<const FrameResult>> result = frames;
+  std::vector<int> todo;  // positions in `used` (and rig.frames)
+  for (size_t r = 0; r < used.size(); ++r)
+    if (!skip_placed_by_rig || !frames[used[r]]->placed_by_rig) todo.push_back(static_cast<int>(r));
   std::atomic<int> done{0};
-  const int total = static_cast<int>(used.size());
+  const int total = static_cast<int>(todo.size());
   if (progress) progress({"rig registration", 0, total});
-  parallel_for(total, options.threads, [&](int r) {
+  parallel_for(total, options.threads, [&](int n) {
     cancel.throw_if_cancelled();
+    const int r = todo[n];
     const FrameResult& old = *frames[used[r]];
     FrameResult prior;
     prior.index = old.index;
@@ -266,6 +270,7 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
       auto merged = std::make_shared<FrameResult>(*tracked);
       // The left/right decision is the first pass's; its timings stay beside the round's.
       merged->symmetry = old.symmetry;
+      merged->placed_by_rig = true;
       merged->timings_ms = old.timings_ms;
       for (const auto& [stage, ms] : tracked->timings_ms)
         merged->timings_ms["rig round: " + stage] += ms;
@@ -382,15 +387,22 @@ Rig rig_with_rounds(const SourceResult& source,
   // written, so they need not be pulled inside the frames. `bsc rig` skinning RMSE: crane
   // 1.5097 -> 1.5097 % (2-2.5 s of wall time saved), CesiumMan extracted 1.156 -> 1.140 %,
   // with its given skeleton unchanged.
+  // Frames a rig placed already (keyframes) need no first round; when that is all of
+  // them, the first round is left out.
+  bool all_placed = true;
+  for (const auto& f : frames)
+    if (f && f->ok() && !f->global.empty() && !f->placed_by_rig) all_placed = false;
+  const int first_round = all_placed ? 2 : 1;
   JobOptions placing = options;
-  if (options.rig_rounds > 0) placing.joints_inside = false;
+  if (options.rig_rounds >= first_round) placing.joints_inside = false;
   if (progress) progress({"rig", 0, 1});
-  Rig rig = assemble_rig(source, frames, placing, &cancel, fit_history, timings_ms);
+  Rig rig = assemble_rig(source, frames, options.rig_rounds >= first_round ? placing : options,
+                         &cancel, fit_history, timings_ms);
   if (progress) progress({"rig", 1, 1});
-  for (int round = 1; round <= options.rig_rounds; ++round) {
+  for (int round = first_round; round <= options.rig_rounds; ++round) {
     const std::string prefix = "rig round " + std::to_string(round) + ": ";
     const auto start = std::chrono::steady_clock::now();
-    frames = register_frames_to_rig(source, rig, frames, options, cancel, progress);
+    frames = register_frames_to_rig(source, rig, frames, options, cancel, progress, round == 1);
     if (timings_ms) (*timings_ms)[prefix + "registration"] = elapsed_ms(start);
     if (progress) progress({"rig", 0, 1});
     if (fit_history) fit_history->clear();

@@ -95,6 +95,26 @@ struct JobOptions {
   //   2 rounds, first pass 2 map rounds:          1.441 %, 57.6 + 2 x 24 s
   int rig_rounds = 1;
   int first_pass_map_rounds = 0;
+  // Sequences (run_rig_job): keyframes. Every `keyframe_stride`-th frame (and the last) is
+  // found on its own, and a rig is assembled from those alone; every frame between two
+  // keyframes starts its registration from that rig posed between them (each bone's
+  // transform interpolated) instead of finding base points and a left/right choice anew.
+  // It keeps that result when the registration left it near that pose (the upper-quartile
+  // move, placement_jump, at most `keyframe_max_move` x sqrt(area)) and it aligns about as
+  // well as its keyframes (tracking_cost_ratio x the worse of theirs + tracking_cost_margin);
+  // otherwise it is found on its own, as is every point-set frame. Crane, 175 frames,
+  // stride 4: skinning RMSE 1.388 % (1.392 % without), the first rig round left out (every
+  // frame was registered from a rig already). CesiumMan (24 frames, 7 keyframes): 0.976 ->
+  // 1.136 %, with its given skeleton 0.433 -> 0.579 %. The frames between keyframes moved
+  // 0.0006-0.026 from their posed start; the same frames shuffled (the keyframes then
+  // unrelated poses) 0.041-0.71. 0 or 1: every frame on its own.
+  int keyframe_stride = 0;
+  double keyframe_max_move = 0.035;
+  // Two keyframes whose placements differ by more than this (placement_jump, x sqrt(area))
+  // are not posed between at all: their frames are found on their own at once (crane,
+  // stride 4: 0.32 at most in order, and 0.46 or more for three quarters of the gaps
+  // between shuffled frames).
+  double keyframe_max_gap = 0.3;
 };
 
 // Everything computed on the source pose, shared read-only by every frame.
@@ -140,6 +160,9 @@ struct FrameResult {
   std::vector<int> base_points;
   std::string symmetry;  // the left/right decision taken
   double symmetry_confidence = 0;
+  // Registered from a rig's skinned placement (a rig round, or posed between keyframes):
+  // the first rig round leaves it as it is.
+  bool placed_by_rig = false;
   std::map<std::string, double> timings_ms;
   std::map<std::string, double> quality;
   bool ok() const { return error.empty(); }
@@ -185,14 +208,16 @@ Rig assemble_rig(const SourceResult& source,
 std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
     const SourceResult& source, const Rig& rig,
     const std::vector<std::shared_ptr<const FrameResult>>& frames, const JobOptions& options,
-    const CancelToken& cancel, const ProgressCallback& progress = {});
+    const CancelToken& cancel, const ProgressCallback& progress = {},
+    bool skip_placed_by_rig = false);
 
 // The sequence's rig: assemble_rig, then options.rig_rounds rig rounds, each
-// register_frames_to_rig and assemble_rig again. `frames` ends as the frames the returned
-// rig was assembled from. Progress: a "rig" stage per assembly and the rounds'
-// "rig registration". *fit_history gets the last assembly's fit; *timings_ms the first
-// assembly's stages, then each round's prefixed "rig round N: " (its registration as
-// "rig round N: registration").
+// register_frames_to_rig and assemble_rig again. The first round registers only the frames
+// not yet placed by a rig (FrameResult::placed_by_rig), and is left out when there is none.
+// `frames` ends as the frames the returned rig was assembled from. Progress: a "rig" stage per
+// assembly and the rounds' "rig registration". *fit_history gets the last assembly's fit;
+// *timings_ms the first assembly's stages, then each round's prefixed "rig round N: " (its
+// registration as "rig round N: registration").
 Rig rig_with_rounds(const SourceResult& source,
                     std::vector<std::shared_ptr<const FrameResult>>& frames,
                     const JobOptions& options, const CancelToken& cancel,

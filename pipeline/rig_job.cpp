@@ -1,7 +1,10 @@
 #include "rig_job.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "atomic_file.h"
@@ -77,6 +80,126 @@ nlohmann::ordered_json report_json(const SourceResult& source,
   return r;
 }
 
+// Keyframes (JobOptions::keyframe_stride): the keyframes on their own, a rig from them,
+// and every other frame registered from that rig posed between its two keyframes; found on
+// its own where its keyframes are far apart or where that registration does not hold, and
+// wherever a point set is involved (crane as half its points, stride 4: a wrong keyframe
+// posed its neighbours wrong, 9.8 % skinning RMSE in three frames; 2.26 % against 1.71 %).
+void process_with_keyframes(const SourceResult& source, int total, const JobOptions& first_pass,
+                            const JobOptions& options,
+                            const std::function<std::shared_ptr<FrameResult>(int)>& load_frame,
+                            std::vector<std::shared_ptr<const FrameResult>>& frames,
+                            const CancelToken& cancel, const ProgressCallback& progress,
+                            std::atomic<int>& done, std::map<std::string, double>& timings_ms) {
+  auto phase_start = std::chrono::steady_clock::now();
+  auto lap = [&](const char* phase) {
+    const auto now = std::chrono::steady_clock::now();
+    timings_ms[phase] = std::chrono::duration<double, std::milli>(now - phase_start).count();
+    phase_start = now;
+  };
+  const int stride = options.keyframe_stride;
+  std::vector<int> keys;
+  for (int i = 0; i < total; i += stride) keys.push_back(i);
+  if (keys.back() != total - 1) keys.push_back(total - 1);
+  // Keyframes make the correspondence's map rounds (`options`) although their rig round
+  // follows: they pose every other frame (crane, stride 4: skinning RMSE 1.388 % against
+  // 1.440 % with first_pass_map_rounds). So do the registrations from a rig, as a rig
+  // round does. A frame found on its own between keyframes is found as without keyframes
+  // (first_pass).
+  const JobOptions& key_pass = options;
+  auto process = [&](int i) -> std::shared_ptr<const FrameResult> {
+    auto loaded = load_frame(i);
+    if (!loaded->ok()) return loaded;
+    return process_frame(source, i, loaded->file, std::move(loaded->mesh), key_pass, cancel);
+  };
+  std::vector<std::shared_ptr<const FrameResult>> key_frames(keys.size());
+  parallel_for(static_cast<int>(keys.size()), options.threads, [&](int k) {
+    cancel.throw_if_cancelled();
+    key_frames[k] = process(keys[k]);
+    if (progress) progress({"frames", ++done, total});
+  });
+  cancel.throw_if_cancelled();
+  lap("frames: keyframes");
+  // The keyframes are a sequence of their own: their left/right decisions are checked
+  // against each other before they pose anything.
+  recover_failed_frames(source, key_frames, key_pass, cancel);
+  repair_temporal_consistency(source, key_frames, key_pass, cancel);
+  for (size_t k = 0; k < keys.size(); ++k) frames[keys[k]] = key_frames[k];
+  lap("frames: keyframes' temporal consistency");
+
+  // The keyframes' rig only places registrations: no helpers, joints left where the fit
+  // put them.
+  JobOptions placing = options;
+  placing.helper_bones.per_region = 0;
+  placing.joints_inside = false;
+  if (progress) progress({"keyframe rig", 0, 1});
+  const Rig key_rig = assemble_rig(source, key_frames, placing, &cancel);
+  if (progress) progress({"keyframe rig", 1, 1});
+  std::vector<int> rig_frame(keys.size(), -1);  // keyframe -> its frame in key_rig
+  for (size_t k = 0, r = 0; k < keys.size(); ++k)
+    if (key_frames[k]->ok() && !key_frames[k]->global.empty()) rig_frame[k] = static_cast<int>(r++);
+  // The keyframes' own rig round: registered again from where that rig places them, as
+  // the frames between them are. Crane, 175 frames, stride 4, without further rounds:
+  // skinning RMSE 1.410 -> 1.388 %.
+  lap("frames: keyframe rig");
+  key_frames = register_frames_to_rig(source, key_rig, key_frames, options, cancel, progress);
+  for (size_t k = 0; k < keys.size(); ++k) frames[keys[k]] = key_frames[k];
+  lap("frames: keyframe rig registration");
+
+  std::vector<int> between;
+  for (int i = 0; i < total; ++i)
+    if (!frames[i]) between.push_back(i);
+  parallel_for(static_cast<int>(between.size()), options.threads, [&](int n) {
+    cancel.throw_if_cancelled();
+    const int i = between[n];
+    const size_t k =
+        std::upper_bound(keys.begin(), keys.end(), i) - keys.begin();  // keys[k-1] < i < keys[k]
+    const int ra = rig_frame[k - 1], rb = rig_frame[k];
+    std::shared_ptr<const FrameResult> result;
+    auto loaded = load_frame(i);
+    if (!loaded->ok()) {
+      result = loaded;
+    } else if (ra >= 0 && rb >= 0 && !loaded->mesh.is_point_set() &&
+               !key_frames[k - 1]->mesh.is_point_set() && !key_frames[k]->mesh.is_point_set() &&
+               placement_jump(*key_frames[k - 1], *key_frames[k]) <= options.keyframe_max_gap) {
+      const double t = static_cast<double>(i - keys[k - 1]) / (keys[k] - keys[k - 1]);
+      const auto& ga = key_rig.frames[ra].global;
+      const auto& gb = key_rig.frames[rb].global;
+      std::vector<RigidTransform> posed(ga.size());
+      for (size_t j = 0; j < ga.size(); ++j) {
+        posed[j].rotation = ga[j].rotation.slerp(t, gb[j].rotation);
+        posed[j].translation = (1 - t) * ga[j].translation + t * gb[j].translation;
+      }
+      const FrameResult& fa = *key_frames[k - 1];
+      const FrameResult& fb = *key_frames[k];
+      FrameResult prior;
+      prior.index = i;
+      prior.aligned = skin_vertices(key_rig, posed);
+      prior.symmetry_confidence = std::min(fa.symmetry_confidence, fb.symmetry_confidence);
+      auto tracked = track_frame(source, prior, *loaded, options, cancel);
+      const double reference =
+          std::max(fa.quality.at("alignment_cost"), fb.quality.at("alignment_cost"));
+      // Kept when the frame is where its keyframes put it (a shuffled sequence's frame is
+      // not: its registration moves far from the pose between two unrelated keyframes)
+      // and aligns about as well as they do.
+      if (tracked->ok() && placement_jump(prior, *tracked) <= options.keyframe_max_move &&
+          tracked->quality.at("alignment_cost") <=
+              options.tracking_cost_ratio * reference + options.tracking_cost_margin) {
+        auto kept = std::make_shared<FrameResult>(*tracked);
+        kept->placed_by_rig = true;
+        kept->symmetry = "posed between keyframes " + std::to_string(fa.index) + " and " +
+                         std::to_string(fb.index);
+        result = std::move(kept);
+      }
+    }
+    if (!result && loaded->ok())
+      result = process_frame(source, i, loaded->file, std::move(loaded->mesh), first_pass, cancel);
+    frames[i] = result;
+    if (progress) progress({"frames", ++done, total});
+  });
+  cancel.throw_if_cancelled();
+  lap("frames: between keyframes");
+}
 }  // namespace
 
 RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
@@ -115,7 +238,10 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     }
     return frame;
   };
-  if (!options.tracking || total < 4) {
+  if (options.keyframe_stride >= 2 && total >= 2 * options.keyframe_stride) {
+    process_with_keyframes(*source, total, first_pass, options, load_frame, frames, cancel,
+                           progress, done, job_timings);
+  } else if (!options.tracking || total < 4) {
     // Every frame on its own, in parallel.
     parallel_for(total, options.threads, [&](int i) {
       cancel.throw_if_cancelled();

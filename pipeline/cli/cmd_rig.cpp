@@ -26,6 +26,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
     std::string joint_pivots = "extracted";
     int rig_rounds = JobOptions{}.rig_rounds;
     int helper_bones = JobOptions{}.helper_bones.per_region;
+    int keyframes = JobOptions{}.keyframe_stride;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")
@@ -62,6 +63,13 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
          "Helper bones per skeleton region added to the rig.glb skin (free bones fitted to "
          "the frames' surfaces; skeletons.json keeps the skeleton's joints; 0: none)")
       ->check(CLI::Range(0, 4));
+  cmd->add_option("--keyframes", o->keyframes,
+                  "Find every Nth frame (and the last) on its own and register the frames "
+                  "between two similar keyframes from the keyframes' rig, posed between them "
+                  "(faster on an ordered sequence; a frame that aligns poorly so, or that lies "
+                  "between keyframes far apart in pose, is found on its own; 0 or 1: every "
+                  "frame on its own)")
+      ->check(CLI::Range(0, 100));
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
@@ -73,6 +81,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       options.frames_as_points = o->as_points;
       options.rig_rounds = o->rig_rounds;
       options.helper_bones.per_region = o->helper_bones;
+      options.keyframe_stride = o->keyframes;
       options.joint_pivots = o->joint_pivots == "never"    ? JobOptions::JointPivots::Never
                              : o->joint_pivots == "always" ? JobOptions::JointPivots::Always
                                                            : JobOptions::JointPivots::Extracted;
