@@ -110,7 +110,9 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   auto process = [&](int i) -> std::shared_ptr<const FrameResult> {
     auto loaded = load_frame(i);
     if (!loaded->ok()) return loaded;
-    return process_frame(source, i, loaded->file, std::move(loaded->mesh), key_pass, cancel);
+    const bool point_set = loaded->mesh.is_point_set();  // found as without keyframes
+    return process_frame(source, i, loaded->file, std::move(loaded->mesh),
+                         point_set ? first_pass : key_pass, cancel);
   };
   std::vector<std::shared_ptr<const FrameResult>> key_frames(keys.size());
   parallel_for(static_cast<int>(keys.size()), options.threads, [&](int k) {
@@ -120,6 +122,30 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   });
   cancel.throw_if_cancelled();
   lap("frames: keyframes");
+  // Point sets are never posed (below), so a sequence of them is found frame by frame, its
+  // keyframes checked against their true neighbours afterwards (crane as half its points,
+  // stride 4, with the keyframes' own consistency check and rig round: skinning RMSE 2.10 %
+  // against 1.71 % without keyframes, a wrong left/right choice left in frames 86-88).
+  bool point_sets = false;
+  for (const auto& f : key_frames)
+    if (f->ok() && f->mesh.is_point_set()) point_sets = true;
+  if (point_sets) {
+    for (size_t k = 0; k < keys.size(); ++k) frames[keys[k]] = key_frames[k];
+    std::vector<int> rest;
+    for (int i = 0; i < total; ++i)
+      if (!frames[i]) rest.push_back(i);
+    parallel_for(static_cast<int>(rest.size()), options.threads, [&](int n) {
+      cancel.throw_if_cancelled();
+      auto loaded = load_frame(rest[n]);
+      frames[rest[n]] = loaded->ok() ? process_frame(source, rest[n], loaded->file,
+                                                     std::move(loaded->mesh), first_pass, cancel)
+                                     : std::shared_ptr<const FrameResult>(loaded);
+      if (progress) progress({"frames", ++done, total});
+    });
+    cancel.throw_if_cancelled();
+    lap("frames: between keyframes");
+    return;
+  }
   // The keyframes are a sequence of their own: their left/right decisions are checked
   // against each other before they pose anything.
   recover_failed_frames(source, key_frames, key_pass, cancel);
