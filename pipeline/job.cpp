@@ -242,8 +242,7 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
   // rig.frames holds, in order, the frames assemble_rig used.
   std::vector<int> used;
   for (size_t k = 0; k < frames.size(); ++k)
-    if (frames[k] && frames[k]->ok() && !frames[k]->global.empty())
-      used.push_back(static_cast<int>(k));
+    if (assembled_into_rig(frames[k])) used.push_back(static_cast<int>(k));
   if (used.size() != rig.frames.size())
     throw std::logic_error("register_frames_to_rig: the rig was not assembled from these frames");
   std::vector<std::shared_ptr<const FrameResult>> result = frames;
@@ -300,7 +299,7 @@ Rig assemble_rig(const SourceResult& source,
   std::vector<RigFitFrame> fit;
   std::vector<const FrameResult*> used;
   for (const auto& f : frames) {
-    if (!f || !f->ok() || f->global.empty()) continue;
+    if (!assembled_into_rig(f)) continue;
     rig.frames.push_back({f->file, f->global});
     used.push_back(f.get());
     if (options.refine_rig) {
@@ -391,7 +390,7 @@ Rig rig_with_rounds(const SourceResult& source,
   // them, the first round is left out.
   bool all_placed = true;
   for (const auto& f : frames)
-    if (f && f->ok() && !f->global.empty() && !f->placed_by_rig) all_placed = false;
+    if (assembled_into_rig(f) && !f->placed_by_rig) all_placed = false;
   const int first_round = all_placed ? 2 : 1;
   JobOptions placing = options;
   if (options.rig_rounds >= first_round) placing.joints_inside = false;

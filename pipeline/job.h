@@ -189,6 +189,11 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
                                                const FrameResult& frame, const JobOptions& options,
                                                const CancelToken& cancel);
 
+// A frame assemble_rig takes into the rig: processed, with bone transforms.
+inline bool assembled_into_rig(const std::shared_ptr<const FrameResult>& frame) {
+  return frame && frame->ok() && !frame->global.empty();
+}
+
 // Collects the frames that succeeded, in input order, into a rig; with
 // options.refine_rig, refines weights and transforms against all of them (the fit's
 // RMSE before and after, / bbox diagonal, goes to *fit_history when given).

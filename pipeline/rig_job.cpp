@@ -107,17 +107,18 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   // round does. A frame found on its own between keyframes is found as without keyframes
   // (first_pass).
   const JobOptions& key_pass = options;
-  auto process = [&](int i) -> std::shared_ptr<const FrameResult> {
+  // Frame i found on its own: a mesh with `mesh_pass`, a point set as without keyframes.
+  auto process = [&](int i, const JobOptions& mesh_pass) -> std::shared_ptr<const FrameResult> {
     auto loaded = load_frame(i);
     if (!loaded->ok()) return loaded;
-    const bool point_set = loaded->mesh.is_point_set();  // found as without keyframes
+    const bool point_set = loaded->mesh.is_point_set();
     return process_frame(source, i, loaded->file, std::move(loaded->mesh),
-                         point_set ? first_pass : key_pass, cancel);
+                         point_set ? first_pass : mesh_pass, cancel);
   };
   std::vector<std::shared_ptr<const FrameResult>> key_frames(keys.size());
   parallel_for(static_cast<int>(keys.size()), options.threads, [&](int k) {
     cancel.throw_if_cancelled();
-    key_frames[k] = process(keys[k]);
+    key_frames[k] = process(keys[k], key_pass);
     if (progress) progress({"frames", ++done, total});
   });
   cancel.throw_if_cancelled();
@@ -136,10 +137,7 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
       if (!frames[i]) rest.push_back(i);
     parallel_for(static_cast<int>(rest.size()), options.threads, [&](int n) {
       cancel.throw_if_cancelled();
-      auto loaded = load_frame(rest[n]);
-      frames[rest[n]] = loaded->ok() ? process_frame(source, rest[n], loaded->file,
-                                                     std::move(loaded->mesh), first_pass, cancel)
-                                     : std::shared_ptr<const FrameResult>(loaded);
+      frames[rest[n]] = process(rest[n], first_pass);
       if (progress) progress({"frames", ++done, total});
     });
     cancel.throw_if_cancelled();
@@ -163,11 +161,11 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   if (progress) progress({"keyframe rig", 1, 1});
   std::vector<int> rig_frame(keys.size(), -1);  // keyframe -> its frame in key_rig
   for (size_t k = 0, r = 0; k < keys.size(); ++k)
-    if (key_frames[k]->ok() && !key_frames[k]->global.empty()) rig_frame[k] = static_cast<int>(r++);
+    if (assembled_into_rig(key_frames[k])) rig_frame[k] = static_cast<int>(r++);
+  lap("frames: keyframe rig");
   // The keyframes' own rig round: registered again from where that rig places them, as
   // the frames between them are. Crane, 175 frames, stride 4, without further rounds:
   // skinning RMSE 1.410 -> 1.388 %.
-  lap("frames: keyframe rig");
   key_frames = register_frames_to_rig(source, key_rig, key_frames, options, cancel, progress);
   for (size_t k = 0; k < keys.size(); ++k) frames[keys[k]] = key_frames[k];
   lap("frames: keyframe rig registration");
@@ -186,7 +184,6 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
     if (!loaded->ok()) {
       result = loaded;
     } else if (ra >= 0 && rb >= 0 && !loaded->mesh.is_point_set() &&
-               !key_frames[k - 1]->mesh.is_point_set() && !key_frames[k]->mesh.is_point_set() &&
                placement_jump(*key_frames[k - 1], *key_frames[k]) <= options.keyframe_max_gap) {
       const double t = static_cast<double>(i - keys[k - 1]) / (keys[k] - keys[k - 1]);
       const auto& ga = key_rig.frames[ra].global;
@@ -342,7 +339,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   if (write_rig_joints) {
     size_t r = 0;
     for (size_t k = 0; k < frames.size() && r < rig.frames.size(); ++k) {
-      if (!frames[k]->ok() || frames[k]->global.empty()) continue;
+      if (!assembled_into_rig(frames[k])) continue;
       // The skeleton's joints only: helper bones are no joints of the skeleton.
       Vertices P(rig.skeleton.skeleton_size(), 3);
       for (int j = 0; j < P.rows(); ++j) P.row(j) = rig.frames[r].global[j].translation.transpose();
