@@ -314,7 +314,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
             bone_total[weights.joints(i, k)] += weights.weights(i, k) * weights.weights(i, k);
       for (int c = 0; c < J; ++c) {
         const int carrier = skeleton.joints[c].parent >= 0 ? skeleton.joints[c].parent : c;
-        tie[c] = options.joint_pivot_weight * std::max(bone_total[carrier], 1.0);
+        tie[c] = options.subtree_pivot_weight * std::max(bone_total[carrier], 1.0);
       }
       for (int i = 0; i < n; ++i) {
         std::vector<char> seen(J, 0);

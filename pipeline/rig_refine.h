@@ -15,7 +15,11 @@
 namespace bsc {
 
 struct RigRefineOptions {
-  int iterations = 5;
+  // Alternations of transforms and weights. With subtree_pivot_weight 2.0, 5 against 10:
+  // crane, 175 frames: skinning RMSE 1.366 / 1.341 %; CesiumMan with its given skeleton
+  // 0.442 / 0.420 %, with the extracted one 0.983 / 0.974 %. Each costs ~1 s per rig
+  // assembly on the crane.
+  int iterations = 10;
   // Bones a vertex may draw weight from: its current influences plus the bones of the
   // regions around it, up to this many; at most kMaxInfluences survive.
   int candidates = 8;
@@ -44,6 +48,13 @@ struct RigRefineOptions {
   // CesiumMan (run-default.sh) 1.25 -> 1.23 %; CesiumMan with its given skeleton: joint
   // error 0.38 -> 0.36 %, RMSE 0.68 -> 0.67 %.
   bool subtree_rotations = true;
+  // The same tie as joint_pivot_weight in the subtree pass. The transferred joints are
+  // centroids of mapped vertex groups, which average the map's sliding along the surface
+  // out; tying the subtrees to them firmly keeps a limb from sliding along itself with
+  // the map. Measured against 0.25 (10 iterations): crane, 175 frames: skinning RMSE 1.380
+  // -> 1.341 % (4.0: 1.337 %); CesiumMan with its given skeleton: RMSE 0.421 -> 0.420 %,
+  // joint error 0.31 %; with the extracted skeleton 0.947 -> 0.974 % (4.0: 0.997 %).
+  double subtree_pivot_weight = 2.0;
   // With surfaces: the share of each target taken from the closest surface point (the
   // rest stays with the map's target), and the largest accepted distance (x bbox diagonal).
   // 0 leaves the surfaces unread. Measured with 0.7 against 0, the rig fitted to the final
