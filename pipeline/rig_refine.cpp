@@ -15,12 +15,24 @@ namespace {
 // Transforms of one frame, bone by bone, each fitted to what the other bones leave
 // unexplained (SSDR); an articulated bone turns about where its parent carries its joint,
 // fitted to its own vertices only.
+// The (vertex, influence slot) pairs through which each bone drives the skin, vertices in
+// ascending order: every frame's bone fits share them (the weights are fixed meanwhile)
+// instead of each bone scanning every vertex's influences.
+std::vector<std::vector<std::pair<int, int>>> influences_by_bone(const SkinWeights& weights,
+                                                                 int num_joints) {
+  std::vector<std::vector<std::pair<int, int>>> out(num_joints);
+  for (int i = 0; i < weights.num_vertices(); ++i)
+    for (int k = 0; k < kMaxInfluences; ++k)
+      if (weights.weights(i, k) > 0) out[weights.joints(i, k)].emplace_back(i, k);
+  return out;
+}
+
 void fit_bones_one_by_one(const Vertices& V, const Skeleton& skeleton, const SkinWeights& weights,
+                          const std::vector<std::vector<std::pair<int, int>>>& influences,
                           const Vertices& targets, RigFitFrame& frame,
                           const std::vector<int>& order,
                           const std::vector<std::vector<int>>& children,
                           const RigRefineOptions& options) {
-  const int n = static_cast<int>(V.rows());
   auto& g = frame.global;
   Vertices current = skin_vertices(V, skeleton, weights, g);
   for (int j : order) {
@@ -35,20 +47,17 @@ void fit_bones_one_by_one(const Vertices& V, const Skeleton& skeleton, const Ski
     };
     std::vector<Term> terms;
     const Eigen::Matrix3d Rj = g[j].rotation.toRotationMatrix();
-    for (int i = 0; i < n; ++i) {
-      for (int k = 0; k < kMaxInfluences; ++k) {
-        if (weights.joints(i, k) != j || weights.weights(i, k) <= 0) continue;
-        const double w = weights.weights(i, k);
-        const Eigen::Vector3d a = V.row(i).transpose() - skeleton.joints[j].position;
-        const Eigen::Vector3d own = w * (Rj * a + g[j].translation);
-        // Target for w * G_j(a): the frame target minus the other bones' share.
-        const Eigen::Vector3d rest = current.row(i).transpose() - own;
-        const Eigen::Vector3d b = (targets.row(i).transpose() - rest) / w;
-        terms.push_back({i, w * w, a, b});
-        ca += w * w * a;
-        cb += w * w * b;
-        total += w * w;
-      }
+    for (const auto& [i, k] : influences[j]) {
+      const double w = weights.weights(i, k);
+      const Eigen::Vector3d a = V.row(i).transpose() - skeleton.joints[j].position;
+      const Eigen::Vector3d own = w * (Rj * a + g[j].translation);
+      // Target for w * G_j(a): the frame target minus the other bones' share.
+      const Eigen::Vector3d rest = current.row(i).transpose() - own;
+      const Eigen::Vector3d b = (targets.row(i).transpose() - rest) / w;
+      terms.push_back({i, w * w, a, b});
+      ca += w * w * a;
+      cb += w * w * b;
+      total += w * w;
     }
     const int parent = skeleton.joints[j].parent;
     RigidTransform updated = g[j];
@@ -328,10 +337,11 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         }
       }
     }
+    const auto influences = influences_by_bone(weights, J);
     parallel_for(T, options.threads, [&](int t) {
       update_targets(t);
-      fit_bones_one_by_one(V, skeleton, weights, fit_targets[t], frames[t], order, children,
-                           options);
+      fit_bones_one_by_one(V, skeleton, weights, influences, fit_targets[t], frames[t], order,
+                           children, options);
       if (options.rigid_bones && options.subtree_rotations)
         fit_articulated_frame(V, skeleton, weights, fit_targets[t], frames[t], subtree_vertices,
                               in_subtree, order, tie);
