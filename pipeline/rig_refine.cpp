@@ -12,9 +12,6 @@
 namespace bsc {
 namespace {
 
-// Transforms of one frame, bone by bone, each fitted to what the other bones leave
-// unexplained (SSDR); an articulated bone turns about where its parent carries its joint,
-// fitted to its own vertices only.
 // The (vertex, influence slot) pairs through which each bone drives the skin, vertices in
 // ascending order: every frame's bone fits share them (the weights are fixed meanwhile)
 // instead of each bone scanning every vertex's influences.
@@ -27,6 +24,9 @@ std::vector<std::vector<std::pair<int, int>>> influences_by_bone(const SkinWeigh
   return out;
 }
 
+// Transforms of one frame, bone by bone, each fitted to what the other bones leave
+// unexplained (SSDR); an articulated bone turns about where its parent carries its joint,
+// fitted to its own vertices only.
 void fit_bones_one_by_one(const Vertices& V, const Skeleton& skeleton, const SkinWeights& weights,
                           const std::vector<std::vector<std::pair<int, int>>>& influences,
                           const Vertices& targets, RigFitFrame& frame,
@@ -309,6 +309,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     if (cancel) cancel->throw_if_cancelled();
     // Transforms: bone by bone, fit to what the other bones leave unexplained (SSDR).
+    const auto influences = influences_by_bone(weights, J);
     // Per joint: the vertices its subtree drives (some influence in it), and its tie to its
     // transferred position, for this iteration's weights. One tie weight per joint for
     // every step, so that each step lowers one objective: the pivot weight times the vertex
@@ -317,10 +318,9 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
     Eigen::VectorXd tie(J);
     if (options.rigid_bones && options.subtree_rotations) {
       Eigen::VectorXd bone_total = Eigen::VectorXd::Zero(J);
-      for (int i = 0; i < n; ++i)
-        for (int k = 0; k < kMaxInfluences; ++k)
-          if (weights.weights(i, k) > 0)
-            bone_total[weights.joints(i, k)] += weights.weights(i, k) * weights.weights(i, k);
+      for (int j = 0; j < J; ++j)
+        for (const auto& [i, k] : influences[j])
+          bone_total[j] += weights.weights(i, k) * weights.weights(i, k);
       for (int c = 0; c < J; ++c) {
         const int carrier = skeleton.joints[c].parent >= 0 ? skeleton.joints[c].parent : c;
         tie[c] = options.subtree_pivot_weight * std::max(bone_total[carrier], 1.0);
@@ -337,7 +337,6 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         }
       }
     }
-    const auto influences = influences_by_bone(weights, J);
     parallel_for(T, options.threads, [&](int t) {
       update_targets(t);
       fit_bones_one_by_one(V, skeleton, weights, influences, fit_targets[t], frames[t], order,
