@@ -3,6 +3,8 @@
 
 #include "assignment.h"
 #include "bench_support.h"
+#include "mesh.h"
+#include "validation.h"
 
 namespace {
 
@@ -33,6 +35,30 @@ void BM_Assignment(benchmark::State& state) {
   state.counters["unmatched"] = stats.unmatched;
 }
 BENCHMARK(BM_Assignment)->Args({2500, 0})->Args({10000, 0})->Args({10000, 1})->Unit(benchmark::kMillisecond);
+
+// The final map's flow (correspondence.cpp): two neighbouring crane frames, already close
+// as aligned surfaces are, in positions per sqrt(area) plus 0.05 x normals, 3 candidates.
+void BM_AlignedSurfaceAssignment(benchmark::State& state) {
+  const auto dir = bsc::bench::shared_data(state, "vlasic-crane");
+  if (dir.empty()) return;
+  auto features = [](const bsc::Mesh& mesh) {
+    Eigen::MatrixXd E(mesh.V.rows(), 6);
+    E << mesh.V / 1.3, 0.05 * bsc::vertex_normals(mesh.V, mesh.F);
+    return E;
+  };
+  const Eigen::MatrixXd source = features(bsc::load_mesh(dir / "mesh_0050.obj").mesh);
+  const Eigen::MatrixXd target = features(bsc::load_mesh(dir / "mesh_0051.obj").mesh);
+  const bsc::KdTree target_tree(target);
+  bsc::AssignmentOptions options;
+  options.candidates = 3;
+  bsc::AssignmentStats stats;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        bsc::min_cost_assignment(source, target, options, &stats, &target_tree));
+  state.counters["arcs"] = stats.arcs;
+  state.counters["unmatched"] = stats.unmatched;
+}
+BENCHMARK(BM_AlignedSurfaceAssignment)->Unit(benchmark::kMillisecond);
 
 void BM_NearestAssignment(benchmark::State& state) {
   Eigen::MatrixXd source, target;

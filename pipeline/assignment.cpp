@@ -141,10 +141,15 @@ std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen:
         map[i] = static_cast<int>(best);
       }
     } else {
-      Eigen::MatrixXd rest(pending.size(), source.cols());
-      for (size_t i = 0; i < pending.size(); ++i) rest.row(i) = source.row(pending[i]);
-      const auto nearest = nearest_assignment(rest, target);
-      for (size_t i = 0; i < pending.size(); ++i) map[pending[i]] = nearest[i];
+      // The caller's tree when it has one (it indexes every target in order).
+      std::optional<KdTree> own;
+      if (!target_tree || target_tree->size() != nt) own.emplace(target);
+      const KdTree& tree = own ? *own : *target_tree;
+      Eigen::VectorXd query(source.cols());
+      for (int i : pending) {
+        query = source.row(i).transpose();
+        map[i] = tree.nearest(query.data());
+      }
     }
   }
   double cost = 0;

@@ -38,7 +38,10 @@ FlowResult solve_min_cost_flow(int num_nodes, const std::vector<int>& supply, co
   if (algorithm == FlowAlgorithm::NetworkSimplex) {
     lemon::NetworkSimplex<lemon::StaticDigraph, int, int64_t> solver(graph);
     solver.upperMap(capacity).costMap(cost).supplyMap(node_supply);
-    result.feasible = solver.run() == decltype(solver)::OPTIMAL;
+    // Candidate-list pivots: on the final map's flows (aligned surfaces, few candidates
+    // per vertex) a third faster than LEMON's default block search (crane frames 50/51:
+    // 21-24 against 31-39 ms), and as fast on the embedding's flows (BM_Assignment).
+    result.feasible = solver.run(decltype(solver)::CANDIDATE_LIST) == decltype(solver)::OPTIMAL;
     if (result.feasible) {
       solver.flowMap(flow);
       result.total_cost = solver.totalCost();
