@@ -76,6 +76,29 @@ TEST(RigJob, BundledWalkGivesOneConsistentSkeletonAndARigThatReproducesIt) {
   // The source frame itself is reproduced exactly; every frame within a few percent.
   EXPECT_LT(e["skinning_rmse_percent_per_frame"][0].get<double>(), 0.05);
   EXPECT_LT(e["skinning_rmse_percent_of_diagonal"].get<double>(), 3.0);
+
+  // --regions: the same error split along and across the surface and over the skeleton's
+  // regions (each a joint of skeletons.json), whose shares add up to the whole.
+  const auto with_regions = evaluate(out, frames, {"--regions"});
+  const auto& regions = with_regions["regions"];
+  const double rmse = with_regions["skinning_rmse_percent_of_diagonal"].get<double>();
+  EXPECT_NEAR(std::hypot(regions["normal_percent"].get<double>(),
+                         regions["tangential_percent"].get<double>()),
+              rmse, 1e-6 * rmse);
+  EXPECT_LT(regions["after_rigid_fit_percent"].get<double>(), rmse);
+  double vertex_share = 0, error_share = 0;
+  for (const auto& r : regions["by_region"]) {
+    const std::string joint = r["joint"].get<std::string>();
+    EXPECT_TRUE(std::any_of(skeletons["joints"].begin(), skeletons["joints"].end(),
+                            [&](const auto& j) { return j["name"] == joint; }))
+        << joint;
+    vertex_share += r["vertex_share"].get<double>();
+    error_share += r["error_share"].get<double>();
+  }
+  EXPECT_NEAR(vertex_share, 1.0, 1e-9);
+  EXPECT_NEAR(error_share, 1.0, 1e-9);
+  // Without truth frames there is nothing to split: a usage error.
+  EXPECT_EQ(test::run_bsc({"eval-rig", out.string(), "--regions"}, 60).exit_code, 2);
 }
 
 TEST(RigJob, GivenCesiumSkeletonLandsOnTheTrueJoints) {

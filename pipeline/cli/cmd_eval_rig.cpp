@@ -1,7 +1,11 @@
 // bsc eval-rig DIR --truth FRAMES...: the quality figures of ../shared/docs/metrics.md for
 // a `bsc rig` result: consistency, bone-length variation, inside rate, skinning RMSE of the
 // exported rig.glb against same-connectivity truth frames, and joint error against a
-// ground-truth joints file.
+// ground-truth joints file; with --regions, where the skinning error is: per skeleton region,
+// along the surface or off it, and how much of it a rigid motion per region would remove.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -45,6 +49,80 @@ TruthJoints read_truth_joints(const std::filesystem::path& path) {
   return t;
 }
 
+// RMS of a sum of squares over `samples`, in percent of `diagonal`.
+double rms_percent(double sum_of_squares, long samples, double diagonal) {
+  return samples > 0 ? 100.0 * std::sqrt(sum_of_squares / samples) / diagonal : 0.0;
+}
+
+// The whole rig's split, then one entry per region with vertices, largest share first.
+nlohmann::ordered_json regions_json(const Skeleton& skeleton,
+                                    const std::vector<RegionSkinningError>& regions,
+                                    double diagonal) {
+  RegionSkinningError all;
+  for (const auto& r : regions) {
+    all.samples += r.samples;
+    all.normal += r.normal;
+    all.tangential += r.tangential;
+    all.after_rigid_fit += r.after_rigid_fit;
+  }
+  nlohmann::ordered_json out;
+  out["normal_percent"] = rms_percent(all.normal, all.samples, diagonal);
+  out["tangential_percent"] = rms_percent(all.tangential, all.samples, diagonal);
+  out["after_rigid_fit_percent"] = rms_percent(all.after_rigid_fit, all.samples, diagonal);
+  std::vector<int> order;
+  for (size_t j = 0; j < regions.size(); ++j)
+    if (regions[j].samples > 0) order.push_back(static_cast<int>(j));
+  const double total = all.normal + all.tangential;
+  auto share = [&](int j) {
+    return total > 0 ? (regions[j].normal + regions[j].tangential) / total : 0.0;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return share(a) > share(b); });
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (int j : order) {
+    const auto& r = regions[j];
+    nlohmann::ordered_json entry;
+    entry["joint"] = skeleton.joints[j].name;
+    entry["vertex_share"] = static_cast<double>(r.samples) / std::max(1L, all.samples);
+    entry["error_share"] = share(j);
+    entry["rmse_percent"] = rms_percent(r.normal + r.tangential, r.samples, diagonal);
+    entry["normal_percent"] = rms_percent(r.normal, r.samples, diagonal);
+    entry["tangential_percent"] = rms_percent(r.tangential, r.samples, diagonal);
+    entry["after_rigid_fit_percent"] = rms_percent(r.after_rigid_fit, r.samples, diagonal);
+    list.push_back(entry);
+  }
+  out["by_region"] = list;
+  return out;
+}
+
+// The text form of regions_json: the split, then a table.
+void print_regions(const nlohmann::ordered_json& regions) {
+  std::cout << std::left << std::setw(40) << "skinning_error_normal_percent"
+            << regions["normal_percent"].dump() << '\n'
+            << std::setw(40) << "skinning_error_tangential_percent"
+            << regions["tangential_percent"].dump() << '\n'
+            << std::setw(40) << "skinning_error_after_rigid_fit_percent"
+            << regions["after_rigid_fit_percent"].dump() << "\n\n";
+  // The name column fits the longest joint name.
+  int width = 8;
+  for (const auto& r : regions["by_region"])
+    width = std::max(width, static_cast<int>(r["joint"].get<std::string>().size()) + 1);
+  std::cout << std::left << std::setw(width) << "region" << std::right << std::setw(9) << "vertices"
+            << std::setw(8) << "error" << std::setw(8) << "rmse" << std::setw(8) << "normal"
+            << std::setw(8) << "tangent" << std::setw(8) << "rigid" << '\n'
+            << std::setw(width) << "" << std::setw(9) << "share" << std::setw(8) << "share"
+            << std::setw(8) << "% diag" << std::setw(8) << "% diag" << std::setw(8) << "% diag"
+            << std::setw(8) << "% diag" << '\n';
+  for (const auto& r : regions["by_region"]) {
+    char numbers[96];
+    std::snprintf(numbers, sizeof(numbers), "%8.1f%%%7.1f%%%8.3f%8.3f%8.3f%8.3f\n",
+                  100 * r["vertex_share"].get<double>(), 100 * r["error_share"].get<double>(),
+                  r["rmse_percent"].get<double>(), r["normal_percent"].get<double>(),
+                  r["tangential_percent"].get<double>(),
+                  r["after_rigid_fit_percent"].get<double>());
+    std::cout << std::left << std::setw(width) << r["joint"].get<std::string>() << numbers;
+  }
+}
+
 void add_eval_rig_command(CLI::App& app, CommandRun& run) {
   auto* cmd = app.add_subcommand("eval-rig", "Quality figures of a bsc rig result against ground truth");
   struct Options {
@@ -53,15 +131,23 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
     std::string joints;
     bool json = false;
     bool keep_order = false;
+    bool regions = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("DIR", o->dir, "Output directory of bsc rig (skeletons.json, rig.glb)")->required();
-  cmd->add_option("--truth", o->truth,
-                  "True frames in the rig's frame order (same connectivity as the source): files, a directory or a glob")
-      ->expected(1, -1);
+  auto* truth_option = cmd->add_option("--truth", o->truth,
+                                       "True frames in the rig's frame order (same connectivity as "
+                                       "the source): files, a directory or a glob")
+                           ->expected(1, -1);
   cmd->add_option("--joints", o->joints, "Ground-truth joints file ({joint_names, frames: [{joints}]}), in frame order");
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_flag("--keep-order", o->keep_order, "Keep --truth in the given order");
+  cmd->add_flag(
+         "--regions", o->regions,
+         "Also the skinning error per skeleton region (each vertex's main joint): along the true "
+         "surface's normals and across them, and what is left after the best rigid motion per "
+         "region")
+      ->needs(truth_option);
   cmd->callback([&run, o] {
     run = [o] {
       const std::filesystem::path dir = o->dir;
@@ -87,6 +173,9 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
         long count = 0;
         int inside = 0, joints_total = 0;
         std::vector<double> per_frame;
+        const std::vector<int> region =
+            o->regions ? skinning_regions(rig.skeleton, rig.weights) : std::vector<int>();
+        std::vector<RegionSkinningError> regions(rig.skeleton.size());
         for (size_t t = 0; t < files.size(); ++t) {
           const LoadedMesh truth = load_mesh(files[t]);
           if (truth.mesh.num_vertices() != rig.bind_mesh.num_vertices())
@@ -96,6 +185,7 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
           sum2 += e2;
           count += skinned.rows();
           per_frame.push_back(std::sqrt(e2 / skinned.rows()) / diagonal);
+          if (o->regions) add_region_skinning_error(skinned, truth.mesh, region, regions);
           const Eigen::VectorXd w = winding_numbers(truth.mesh.V, truth.mesh.F, seq.frames[t], 0);
           for (Eigen::Index j = 0; j < w.size(); ++j) inside += is_inside(w[j]);
           joints_total += static_cast<int>(w.size());
@@ -106,6 +196,7 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
         for (double e : per_frame) list.push_back(100.0 * e);
         out["skinning_rmse_percent_per_frame"] = list;
         out["inside_rate"] = static_cast<double>(inside) / std::max(1, joints_total);
+        if (o->regions) out["regions"] = regions_json(rig.skeleton, regions, diagonal);
       }
 
       if (!o->joints.empty()) {
@@ -150,9 +241,12 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
         std::cout << out.dump(2) << '\n';
       } else {
         for (auto it = out.begin(); it != out.end(); ++it) {
-          if (it.key() == "joint_error_per_frame" || it.key() == "skinning_rmse_percent_per_frame") continue;
+          if (it.key() == "joint_error_per_frame" ||
+              it.key() == "skinning_rmse_percent_per_frame" || it.key() == "regions")
+            continue;
           std::cout << std::left << std::setw(40) << it.key() << it.value().dump() << '\n';
         }
+        if (out.contains("regions")) print_regions(out["regions"]);
       }
       return 0;
     };
