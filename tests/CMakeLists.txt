@@ -35,7 +35,7 @@ set(BSC_GLTF_CHECK_DIR "" CACHE PATH "Directory of .glb files for the glTF clien
 #                        runs them in the release pass only; sanitizer builds leave them out):
 #                        repeated full runs of the job (faults), many shapes through every
 #                        stage, the viewer started once per bad file, the rig job on point
-#                        sets and on meshes, with and without a rig round
+#                        sets and on meshes, with and without a rig round, on remeshed frames
 #   test_gltf_clients    real-client checks of exported glTF (label "gltf-clients")
 file(GLOB BSC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 set(BSC_TEST_GROUPS test_unit test_threads test_engine test_viewer test_viewer_threads test_slow test_gltf_clients)
@@ -55,7 +55,7 @@ foreach(source ${BSC_TEST_SOURCES})
   endif()
   if(name MATCHES "faults" OR name STREQUAL "test_bad_input_shapes" OR name STREQUAL "test_bad_input_viewer"
      OR name STREQUAL "test_point_set_rig" OR name STREQUAL "test_rig_rounds"
-     OR name STREQUAL "test_keyframes")
+     OR name STREQUAL "test_keyframes" OR name STREQUAL "test_remeshed_frames")
     set(group test_slow)
   elseif(name STREQUAL "test_gltf_clients")
     set(group test_gltf_clients)
