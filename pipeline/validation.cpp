@@ -35,6 +35,24 @@ void add(Analysis& a, const char* code, Severity severity, int count, std::strin
   a.findings.push_back({code, severity, count, std::move(message)});
 }
 
+// The fan of every corner (face f, corner k at 3 f + k): corners around a vertex joined
+// across shared manifold edges. More than one fan at a vertex makes it a bow-tie.
+std::vector<int> corner_fans(const Faces& F, const std::vector<EdgeUse>& edges) {
+  DisjointSets corners(3 * static_cast<int>(F.rows()));
+  auto corner_of = [&](int f, int v) {
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) == v) return 3 * f + k;
+    return -1;
+  };
+  for (const auto& e : edges) {
+    if (e.faces != 2) continue;
+    for (int v : {e.a, e.b}) corners.unite(corner_of(e.first_face, v), corner_of(e.second_face, v));
+  }
+  std::vector<int> fan(3 * F.rows());
+  for (int c = 0; c < 3 * static_cast<int>(F.rows()); ++c) fan[c] = corners.find(c);
+  return fan;
+}
+
 // Topology findings and statistics of a mesh whose indices are valid.
 void analyse_topology(const Vertices& V, const Faces& F, Analysis& a) {
   const int n = static_cast<int>(V.rows());
@@ -46,18 +64,7 @@ void analyse_topology(const Vertices& V, const Faces& F, Analysis& a) {
     else if (e.faces == 1) ++boundary_edges;
   }
 
-  // Corners (face, k) around a vertex joined across shared manifold edges: more than one
-  // fan at a vertex makes it non-manifold (a bow-tie).
-  DisjointSets corners(3 * static_cast<int>(F.rows()));
-  auto corner_of = [&](int f, int v) {
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) == v) return 3 * f + k;
-    return -1;
-  };
-  for (const auto& e : edges) {
-    if (e.faces != 2) continue;
-    for (int v : {e.a, e.b}) corners.unite(corner_of(e.first_face, v), corner_of(e.second_face, v));
-  }
+  const std::vector<int> fan = corner_fans(F, edges);
   std::vector<int> fans_root(n, -1);
   std::vector<char> vertex_non_manifold(n, 0);
   std::vector<char> used(n, 0);
@@ -65,7 +72,7 @@ void analyse_topology(const Vertices& V, const Faces& F, Analysis& a) {
     for (int k = 0; k < 3; ++k) {
       const int v = F(f, k);
       used[v] = 1;
-      const int root = corners.find(3 * f + k);
+      const int root = fan[3 * f + k];
       if (fans_root[v] < 0) fans_root[v] = root;
       else if (fans_root[v] != root) vertex_non_manifold[v] = 1;
     }
@@ -237,6 +244,39 @@ Analysis analyse(const RawMesh& raw) {
   return a;
 }
 
+// Gives every bow-tie vertex one copy per fan of faces (the first fan keeps the vertex, the
+// others get copies appended at the same position) over the faces not `skipped`. Returns
+// each point's original index; `raw` then holds the copies.
+std::vector<int> split_bowtie_vertices(RawMesh& raw, const std::vector<char>& skipped) {
+  const int n = static_cast<int>(raw.points.size());
+  std::vector<int> faces;
+  for (int f = 0; f < static_cast<int>(raw.triangles.size()); ++f)
+    if (skipped.empty() || !skipped[f]) faces.push_back(f);
+  Faces F(faces.size(), 3);
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) F(i, k) = raw.triangles[faces[i]][k];
+  const std::vector<int> fan = corner_fans(F, edge_uses(F));
+  std::vector<int> origin(n);
+  std::iota(origin.begin(), origin.end(), 0);
+  std::vector<int> first_fan(n, -1);
+  std::map<int, int> copy_of_fan;  // fan root -> its vertex copy
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& v = raw.triangles[faces[i]][k];
+      const int root = fan[3 * i + k];
+      if (first_fan[v] < 0) first_fan[v] = root;
+      if (first_fan[v] == root) continue;
+      auto [it, added] = copy_of_fan.try_emplace(root, static_cast<int>(raw.points.size()));
+      if (added) {
+        const Eigen::Vector3d position = raw.points[v];
+        raw.points.push_back(position);
+        origin.push_back(v);
+      }
+      v = it->second;
+    }
+  return origin;
+}
+
 }  // namespace
 
 const char* to_string(Severity severity) {
@@ -264,9 +304,37 @@ MeshReport inspect_mesh(const RawMesh& raw, const std::string& file) {
   return MeshReport{file, a.stats, std::move(a.findings)};
 }
 
-LoadedMesh clean_mesh(const RawMesh& raw, const std::string& file, const LoadOptions& options) {
-  Analysis a = analyse(raw);
+LoadedMesh clean_mesh(const RawMesh& file_mesh, const std::string& file,
+                      const LoadOptions& options) {
+  Analysis a = analyse(file_mesh);
   LoadedMesh out;
+  out.file_vertices = static_cast<int>(file_mesh.points.size());
+  // Repair splits bow-tie vertices (one vertex per fan of faces) where no edge is
+  // non-manifold; the analysis is then that of the split mesh, whose copies map back to
+  // their file vertex.
+  auto finding = [&](const char* code) {
+    return std::find_if(a.findings.begin(), a.findings.end(),
+                        [&](const Finding& f) { return f.code == code; });
+  };
+  RawMesh split;
+  std::vector<int> origin;
+  const bool split_bowties = options.repair && finding("non_manifold_vertex") != a.findings.end() &&
+                             finding("non_manifold_edge") == a.findings.end();
+  if (split_bowties) {
+    const int bowties = finding("non_manifold_vertex")->count;
+    std::vector<char> skipped(file_mesh.triangles.size(), 0);
+    for (size_t f = 0; f < skipped.size(); ++f)
+      skipped[f] = a.face_degenerate[f] || a.face_duplicate[f];
+    split = file_mesh;
+    origin = split_bowtie_vertices(split, skipped);
+    a = analyse(split);
+    a.stats.vertices = out.file_vertices;
+    a.findings.push_back({"non_manifold_vertex", Severity::Warning, bowties,
+                          plural(bowties, "vertex joined", "vertices joined") +
+                              " separate fans of faces (bow-tie): split, one vertex per fan"});
+  }
+  const RawMesh& raw = split_bowties ? split : file_mesh;
+  auto file_vertex = [&](int v) { return split_bowties ? origin[v] : v; };
   const int n = static_cast<int>(raw.points.size());
   const bool point_set = raw.triangles.empty() && n > 0;
 
@@ -325,7 +393,7 @@ LoadedMesh clean_mesh(const RawMesh& raw, const std::string& file, const LoadOpt
   for (int v = 0; v < n; ++v) {
     if (new_index[v] < 0) continue;
     out.mesh.V.row(new_index[v]) = raw.points[v].transpose();
-    out.file_index[new_index[v]] = v;
+    out.file_index[new_index[v]] = file_vertex(v);
   }
   out.mesh.F.resize(kept_faces.size(), 3);
   for (size_t i = 0; i < kept_faces.size(); ++i)

@@ -55,7 +55,10 @@ struct LoadOptions {
 
 struct LoadedMesh {
   Mesh mesh;
-  std::vector<int> file_index;  // mesh vertex -> vertex index in the file
+  // Mesh vertex -> vertex index in the file (several mesh vertices share one where a
+  // bow-tie vertex was split).
+  std::vector<int> file_index;
+  int file_vertices = 0;  // vertices in the file
   MeshReport report;
 };
 

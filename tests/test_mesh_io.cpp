@@ -163,6 +163,56 @@ TEST(Validation, RepairRemovesDegenerateFacesOnlyWhenAllowed) {
   EXPECT_TRUE(has_finding(repaired.report, "degenerate_faces"));
 }
 
+// Two spheres touching at one vertex (a bow-tie): repair gives each fan of faces its own
+// copy of the vertex, so every vertex is manifold again, and both copies map back to the
+// file's vertex.
+TEST(Validation, RepairSplitsABowTieVertexIntoOnePerFan) {
+  // b: a mirrored about the plane through a's rightmost vertex, which both then share.
+  const Mesh a = test::icosphere(2);
+  Eigen::Index tip = 0;
+  a.V.col(0).maxCoeff(&tip);
+  Mesh b = a;
+  b.V.col(0) = (2 * a.V(tip, 0) - a.V.col(0).array()).matrix();
+  b.F.col(1).swap(b.F.col(2));  // the mirror turned its faces inward
+  RawMesh raw;
+  for (const Mesh& m : {a, b})
+    for (int v = 0; v < m.num_vertices(); ++v) raw.points.push_back(m.V.row(v).transpose());
+  const int offset = a.num_vertices();
+  for (int f = 0; f < a.num_faces(); ++f)
+    raw.triangles.push_back({a.F(f, 0), a.F(f, 1), a.F(f, 2)});
+  auto index = [&](int v) { return v == tip ? static_cast<int>(tip) : v + offset; };
+  for (int f = 0; f < b.num_faces(); ++f)
+    raw.triangles.push_back({index(b.F(f, 0)), index(b.F(f, 1)), index(b.F(f, 2))});
+  ASSERT_TRUE(has_finding(inspect_mesh(raw, "touching.obj"), "non_manifold_vertex"));
+  EXPECT_THROW(clean_mesh(raw, "touching.obj", LoadOptions{.repair = false}), InputError);
+
+  LoadOptions keep_both;
+  keep_both.keep_largest_component = false;
+  const LoadedMesh repaired = clean_mesh(raw, "touching.obj", keep_both);
+  EXPECT_EQ(repaired.file_vertices, static_cast<int>(raw.points.size()));
+  // b's own copy of the tip was in no face: dropped; the split gives the tip back to b.
+  EXPECT_EQ(repaired.mesh.num_vertices(), 2 * a.num_vertices());
+  EXPECT_EQ(repaired.mesh.num_faces(), 2 * a.num_faces());
+  const auto& findings = repaired.report.findings;
+  const auto split = std::find_if(findings.begin(), findings.end(),
+                                  [](const Finding& f) { return f.code == "non_manifold_vertex"; });
+  ASSERT_NE(split, findings.end());
+  EXPECT_EQ(split->severity, Severity::Warning);
+  EXPECT_EQ(split->count, 1);
+  EXPECT_EQ(
+      std::count(repaired.file_index.begin(), repaired.file_index.end(), static_cast<int>(tip)), 2);
+  // The split mesh is a valid input: two closed manifold surfaces.
+  RawMesh again;
+  for (int v = 0; v < repaired.mesh.num_vertices(); ++v)
+    again.points.push_back(repaired.mesh.V.row(v).transpose());
+  for (int f = 0; f < repaired.mesh.num_faces(); ++f)
+    again.triangles.push_back(
+        {repaired.mesh.F(f, 0), repaired.mesh.F(f, 1), repaired.mesh.F(f, 2)});
+  const MeshReport report = inspect_mesh(again, "split.obj");
+  EXPECT_FALSE(report.has_errors()) << report.first_error();
+  EXPECT_TRUE(report.stats.closed);
+}
+
 // Every crafted bad file triggers its own finding (or read error) with a clear message.
 struct BadFile {
   const char* file;

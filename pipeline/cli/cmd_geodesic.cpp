@@ -37,8 +37,7 @@ void add_geodesic_command(CLI::App& app, CommandRun& run) {
       const LoadedMesh loaded = load_mesh(opts->mesh);
       const Mesh& m = loaded.mesh;
       if (m.is_point_set()) throw InputError(opts->mesh, "has no faces; geodesics need a surface");
-      const int file_vertices =
-          std::max(loaded.report.stats.vertices, static_cast<int>(loaded.file_index.size()));
+      const int file_vertices = loaded.file_vertices;
       if (opts->from < 0 || opts->from >= file_vertices)
         throw InputError(
             opts->mesh, "--from " + std::to_string(opts->from) + " is not a vertex (the file has " +

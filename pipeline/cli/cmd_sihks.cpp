@@ -46,8 +46,7 @@ void add_sihks_command(CLI::App& app, CommandRun& run) {
       const Eigen::MatrixXd descriptor = scale_invariant_hks(spectrum, so);
       // One line per vertex of the file; vertices the loader dropped (unreferenced, or in
       // a smaller component) get "nan" values.
-      const int file_vertices =
-          std::max(loaded.report.stats.vertices, static_cast<int>(loaded.file_index.size()));
+      const int file_vertices = loaded.file_vertices;
       std::vector<int> row(file_vertices, -1);
       for (size_t i = 0; i < loaded.file_index.size(); ++i)
         row[loaded.file_index[i]] = static_cast<int>(i);

@@ -33,7 +33,6 @@ const std::vector<BadMesh>& unusable_meshes() {
       {"index_out_of_range.ply", "index"},
       {"negative_index.off", "index"},
       {"non_manifold_edge.obj", "more than two faces"},
-      {"non_manifold_vertex.obj", "bow-tie"},
       {"inconsistent_orientation.obj", "opposite orientation"},
       {"only_vertices.obj", "no faces"},
       {"bad_number.xyz", "not a number"},
