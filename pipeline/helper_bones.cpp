@@ -136,6 +136,7 @@ std::vector<double> add_helper_bones(const Vertices& V, Skeleton& skeleton, Skin
   });
 
   const SkinWeights articulated = weights;
+  const double body_length = rms_radius(V);
   SurfaceTargets surface_targets =
       surface_targets_of(frames, bounding_box(V).diagonal(), options.surface, options.threads);
   std::vector<Vertices> fit_targets(T);
@@ -161,7 +162,7 @@ std::vector<double> add_helper_bones(const Vertices& V, Skeleton& skeleton, Skin
       cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
       if (cand.size() <= 1) return;
       const Eigen::VectorXd x = fit_vertex_weights(V, i, skeleton, cand, frames, R, fit_targets, {},
-                                                   articulated, options.weight_prior);
+                                                   articulated, options.weight_prior, body_length);
       set_largest_influences(weights, i, cand, x);
     });
     if (cancel) cancel->throw_if_cancelled();

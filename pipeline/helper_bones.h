@@ -23,8 +23,8 @@ struct HelperBoneOptions {
   // RMSE 1.410 % with 6, 1.394 % with 10, 1.374 % with 16; each costs ~0.4 s per assembly.
   int iterations = 10;
   // Pull of each vertex's weights towards its articulated weights, relative to one frame's
-  // data term (as RigRefineOptions::weight_prior).
-  double weight_prior = 0.02;
+  // data term (as RigRefineOptions::weight_prior, in units of the body's size).
+  double weight_prior = 0.04;
   // Frames with a surface: the helpers fit targets on it (from each skinned vertex's closest
   // surface point), not the map's own, so that they follow the shape and not the map's
   // errors along it.

@@ -219,6 +219,12 @@ void fit_articulated_frame(const Vertices& V, const Skeleton& skeleton, const Sk
 
 }  // namespace
 
+double rms_radius(const Vertices& V) {
+  if (V.rows() == 0) return 0.0;
+  const Eigen::RowVector3d centroid = V.colwise().mean();
+  return std::sqrt((V.rowwise() - centroid).squaredNorm() / static_cast<double>(V.rows()));
+}
+
 double rmse_to_targets(const std::vector<Vertices>& a, const std::vector<RigFitFrame>& frames) {
   double sum = 0;
   long count = 0;
@@ -235,23 +241,28 @@ Eigen::VectorXd fit_vertex_weights(const Vertices& V, int i, const Skeleton& ske
                                    const std::vector<std::vector<Eigen::Matrix3d>>& rotations,
                                    const std::vector<Vertices>& fit_targets,
                                    const std::vector<double>& frame_weight,
-                                   const SkinWeights& prior_weights, double prior) {
+                                   const SkinWeights& prior_weights, double prior, double length) {
   const int T = static_cast<int>(frames.size()), c = static_cast<int>(candidates.size());
   const double sum_weight = 10.0 * std::sqrt(static_cast<double>(T));
   Eigen::MatrixXd A(3 * T + c + 1, c);
   Eigen::VectorXd b(3 * T + c + 1);
   for (int t = 0; t < T; ++t) {
     const double row_scale = frame_weight.empty() ? 1.0 : std::sqrt(frame_weight[t]);
+    const Eigen::Vector3d target = fit_targets[t].row(i).transpose();
     for (int m = 0; m < c; ++m) {
       const int j = candidates[m];
       A.block<3, 1>(3 * t, m) =
           row_scale * (rotations[t][j] * (V.row(i).transpose() - skeleton.joints[j].position) +
-                       frames[t].global[j].translation);
+                       frames[t].global[j].translation - target);
     }
-    b.segment<3>(3 * t) = row_scale * fit_targets[t].row(i).transpose();
+    b.segment<3>(3 * t).setZero();
   }
-  // Prior rows: scale so that `prior` is relative to one frame's typical magnitude.
-  const double scale = prior * A.topRows(3 * T).norm() / std::sqrt(static_cast<double>(T * c));
+  // Prior rows: `prior` relative to one frame's data term, whose entries are offsets of the
+  // size of the body (`length`). Both the offsets (from the target, not from the origin)
+  // and the scale leave the fit alone when the capture is moved: with positions and their
+  // norm, CesiumMan moved 3 m from the origin (given skeleton) had skinning RMSE 0.56
+  // against 0.42 %, as the data term then also pulled the weights' sum to one.
+  const double scale = prior * length;
   A.block(3 * T, 0, c, c) = scale * Eigen::MatrixXd::Identity(c, c);
   for (int m = 0; m < c; ++m) {
     double w0 = 0;
@@ -293,6 +304,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
                [&](int t) { skinned[t] = skin_vertices(V, skeleton, weights, frames[t].global); });
   history.push_back(rmse_to_targets(skinned, frames));
   const SkinWeights initial = weights;
+  const double body_length = rms_radius(V);
   const auto order = skeleton.topological_order();
   const auto children = skeleton.children();
   // in_subtree[j][k]: joint k is j or one of its descendants.
@@ -381,8 +393,9 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
         cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
         if (static_cast<int>(cand.size()) > options.candidates) cand.resize(options.candidates);
         if (cand.size() <= 1) return;
-        const Eigen::VectorXd x = fit_vertex_weights(V, i, skeleton, cand, frames, R, fit_targets,
-                                                     frame_weight, initial, options.weight_prior);
+        const Eigen::VectorXd x =
+            fit_vertex_weights(V, i, skeleton, cand, frames, R, fit_targets, frame_weight, initial,
+                               options.weight_prior, body_length);
         set_largest_influences(weights, i, cand, x);
       });
     }

@@ -27,8 +27,11 @@ struct RigRefineOptions {
   // of the bone's total vertex weight.
   double joint_pivot_weight = 0.25;
   // Pull of each vertex's weights towards the initial (diffusion) weights, relative to
-  // the data term of one frame: keeps weights smooth where the data is noisy.
-  double weight_prior = 0.05;
+  // the data term of one frame (fit_vertex_weights): keeps weights smooth where the data is
+  // noisy. Since 2026-12-20 in units of the body's size (rms_radius), about twice the old
+  // value in position units: crane 175 frames skinning RMSE 1.342 -> 1.318 %, CesiumMan
+  // given skeleton 0.420 -> 0.413 % (joint error 0.31 -> 0.30 %), extracted 0.974 -> 0.987 %.
+  double weight_prior = 0.1;
   bool refine_weights = true;
   // In the weight fit, a frame whose residual exceeds this many times the median frame's
   // counts with weight (limit / residual)^2 (0: every frame alike). Crane as half its
@@ -100,14 +103,19 @@ double rmse_to_targets(const std::vector<Vertices>& skinned,
 // normalised): least squares of skinning vertex i with every frame's transforms onto its
 // fit target (frame t's rows scaled by sqrt(frame_weight[t]); empty: all 1), with a
 // sum-to-one row and a pull towards its weights in `prior_weights` of `prior`, relative to
-// one frame's data term. rotations[t][j]: frames[t].global[j]'s rotation matrix.
+// one frame's data term for a body of size `length` (rms_radius of bind_V).
+// rotations[t][j]: frames[t].global[j]'s rotation matrix.
 Eigen::VectorXd fit_vertex_weights(const Vertices& bind_V, int i, const Skeleton& skeleton,
                                    const std::vector<int>& candidates,
                                    const std::vector<RigFitFrame>& frames,
                                    const std::vector<std::vector<Eigen::Matrix3d>>& rotations,
                                    const std::vector<Vertices>& fit_targets,
                                    const std::vector<double>& frame_weight,
-                                   const SkinWeights& prior_weights, double prior);
+                                   const SkinWeights& prior_weights, double prior, double length);
+
+// Root-mean-square distance of the points from their centroid: a size that does not depend
+// on where the points are or how they are turned.
+double rms_radius(const Vertices& V);
 
 // Surface targets (surface_targets.h) over the frames' surfaces and map targets; the frames
 // must outlive it.
