@@ -257,6 +257,51 @@ TEST(RigRefine, FitsSmoothlyBlendedPosesFromRigidWeights) {
     EXPECT_NEAR(weights.weights.row(i).sum(), 1.0, 1e-9);
 }
 
+// The same capture moved far from the origin gets the same refined weights and the same
+// fit (the weight fit sees offsets and the body's size, not absolute positions).
+TEST(RigRefine, MovingTheCaptureAwayFromTheOriginChangesNothing) {
+  const Arm arm = make_arm();
+  const auto region = bone_regions(arm.mesh.V, arm.skeleton, arm.vertex_joint);
+  const Rig truth = smooth_arm_rig(arm, region);
+  auto refine = [&](const Eigen::Vector3d& shift, SkinWeights& weights) {
+    Vertices V = arm.mesh.V.rowwise() + shift.transpose();
+    Skeleton skeleton = arm.skeleton;
+    for (auto& j : skeleton.joints) j.position += shift;
+    std::vector<RigFitFrame> frames;
+    for (int t = 0; t < 6; ++t) {
+      const auto g =
+          bent_arm_pose(arm, axis_angle(15.0 * t, {0, 0, 1}) * axis_angle(10.0 * t, {0, 1, 0}));
+      RigFitFrame f;
+      f.targets = skin_vertices(truth, g).rowwise() + shift.transpose();
+      f.joints.resize(3, 3);
+      for (int j = 0; j < 3; ++j) f.joints.row(j) = (g[j].translation + shift).transpose();
+      f.global = bone_transforms(skeleton, V, f.targets, region, f.joints);
+      frames.push_back(f);
+    }
+    Eigen::MatrixXd onehot = Eigen::MatrixXd::Zero(V.rows(), 3);
+    for (int i = 0; i < V.rows(); ++i) onehot(i, region[i]) = 1;
+    weights = top_influences(onehot);
+    RigRefineOptions options;
+    options.iterations = 4;
+    return refine_rig(V, skeleton, weights, frames, options);
+  };
+  SkinWeights here, there;
+  const auto history_here = refine(Eigen::Vector3d::Zero(), here);
+  const auto history_there = refine(Eigen::Vector3d(30, -20, 5), there);
+  ASSERT_EQ(history_here.size(), history_there.size());
+  for (size_t k = 0; k < history_here.size(); ++k)
+    EXPECT_NEAR(history_here[k], history_there[k], 1e-6 * history_here.front()) << k;
+  auto dense = [](const SkinWeights& w, int i) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    for (int k = 0; k < kMaxInfluences; ++k) d[w.joints(i, k)] += w.weights(i, k);
+    return d;
+  };
+  double largest = 0;
+  for (int i = 0; i < here.num_vertices(); ++i)
+    largest = std::max(largest, (dense(here, i) - dense(there, i)).cwiseAbs().maxCoeff());
+  EXPECT_LT(largest, 1e-6);
+}
+
 // Two of eight frames with wrong targets (a failed map): counted less in the weight fit,
 // they bend the fitted weights away from the truth less.
 TEST(RigRefine, FramesWithWrongTargetsAreOutweighedInTheWeightFit) {
