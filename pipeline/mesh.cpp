@@ -12,6 +12,12 @@ BoundingBox bounding_box(const Vertices& V) {
   return box;
 }
 
+double rms_radius(const Vertices& V) {
+  if (V.rows() == 0) return 0.0;
+  const Eigen::RowVector3d centroid = V.colwise().mean();
+  return std::sqrt((V.rowwise() - centroid).squaredNorm() / static_cast<double>(V.rows()));
+}
+
 Eigen::VectorXd face_areas(const Vertices& V, const Faces& F) {
   Eigen::VectorXd areas(F.rows());
   for (Eigen::Index f = 0; f < F.rows(); ++f) {

@@ -25,6 +25,9 @@ struct BoundingBox {
 };
 
 BoundingBox bounding_box(const Vertices& V);
+// Root-mean-square distance of the points from their centroid: a size that depends neither
+// on where the points are nor, unlike the bounding box's diagonal, on how they are turned.
+double rms_radius(const Vertices& V);
 Eigen::VectorXd face_areas(const Vertices& V, const Faces& F);
 double surface_area(const Vertices& V, const Faces& F);
 // Unit face normals (zero for degenerate faces).

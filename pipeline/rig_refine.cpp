@@ -219,12 +219,6 @@ void fit_articulated_frame(const Vertices& V, const Skeleton& skeleton, const Sk
 
 }  // namespace
 
-double rms_radius(const Vertices& V) {
-  if (V.rows() == 0) return 0.0;
-  const Eigen::RowVector3d centroid = V.colwise().mean();
-  return std::sqrt((V.rowwise() - centroid).squaredNorm() / static_cast<double>(V.rows()));
-}
-
 double rmse_to_targets(const std::vector<Vertices>& a, const std::vector<RigFitFrame>& frames) {
   double sum = 0;
   long count = 0;

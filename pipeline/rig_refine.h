@@ -103,7 +103,7 @@ double rmse_to_targets(const std::vector<Vertices>& skinned,
 // normalised): least squares of skinning vertex i with every frame's transforms onto its
 // fit target (frame t's rows scaled by sqrt(frame_weight[t]); empty: all 1), with a
 // sum-to-one row and a pull towards its weights in `prior_weights` of `prior`, relative to
-// one frame's data term for a body of size `length` (rms_radius of bind_V).
+// one frame's data term for a body of size `length` (rms_radius of bind_V, mesh.h).
 // rotations[t][j]: frames[t].global[j]'s rotation matrix.
 Eigen::VectorXd fit_vertex_weights(const Vertices& bind_V, int i, const Skeleton& skeleton,
                                    const std::vector<int>& candidates,
@@ -112,10 +112,6 @@ Eigen::VectorXd fit_vertex_weights(const Vertices& bind_V, int i, const Skeleton
                                    const std::vector<Vertices>& fit_targets,
                                    const std::vector<double>& frame_weight,
                                    const SkinWeights& prior_weights, double prior, double length);
-
-// Root-mean-square distance of the points from their centroid: a size that does not depend
-// on where the points are or how they are turned.
-double rms_radius(const Vertices& V);
 
 // Surface targets (surface_targets.h) over the frames' surfaces and map targets; the frames
 // must outlive it.
