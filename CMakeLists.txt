@@ -76,6 +76,17 @@ if(BSC_SANITIZE)
   endif()
 endif()
 
+# In the sanitizer builds, the code that only drives the pipeline (command line, viewer,
+# engine) is compiled without optimisation: about 35 % less compile time for it, while the
+# instrumented pipeline it calls keeps -O1. Not the tests: their own checks (dense
+# references, products over whole spectra) then took ~55 s longer under AddressSanitizer,
+# more than the ~45 s of compile time it saved.
+function(bsc_driver_code target)
+  if(BSC_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(Dependencies)
 

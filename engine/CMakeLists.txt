@@ -30,6 +30,7 @@ add_custom_command(
 file(GLOB BSC_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bsc_engine STATIC ${BSC_ENGINE_SOURCES} ${BSC_EMBEDDED_SHADERS})
 bsc_unity_build(bsc_engine)
+bsc_driver_code(bsc_engine)
 target_include_directories(bsc_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsc_engine
   PUBLIC bsc_glad glm::glm

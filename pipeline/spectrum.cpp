@@ -46,7 +46,9 @@ class ShiftInvertOp {
 };
 
 // The shift-invert operator on the complement of the orthonormal columns Q: y = P op(x),
-// P = I - Q Q'. Lanczos started in range(P) stays there, where this equals P op P.
+// P = I - Q Q'. Lanczos started in range(P) stays there, where this equals P op P. With
+// no columns it is op itself: the one operator type Spectra's solver is built for (each
+// instantiation of it costs ~15 s of compile time per build).
 class DeflatedOp {
  public:
   using Scalar = double;
@@ -56,6 +58,7 @@ class DeflatedOp {
   void set_shift(double) {}
   void perform_op(const double* x_in, double* y_out) const {
     op_.perform_op(x_in, y_out);
+    if (Q_.cols() == 0) return;
     Eigen::Map<Eigen::VectorXd> y(y_out, rows());
     c_.noalias() = Q_.transpose() * y;
     y.noalias() -= Q_ * c_;
@@ -406,7 +409,9 @@ Spectrum laplace_spectrum(const MeshOperators& ops, int k, const SpectrumOptions
     restarts = r.restarts;
     solves = r.solves;
   } else {
-    Spectra::SymEigsShiftSolver<ShiftInvertOp> eigs(op, k, ncv, -ops.shift);
+    const Eigen::MatrixXd none(n, 0);
+    DeflatedOp undeflated(op, none);
+    Spectra::SymEigsShiftSolver<DeflatedOp> eigs(undeflated, k, ncv, -ops.shift);
     // A fixed start vector keeps results reproducible (Spectra's default is also seeded).
     eigs.init();
     eigs.compute(Spectra::SortRule::LargestMagn, options.max_restarts, options.tolerance,

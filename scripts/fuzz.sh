@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (the "fuzz" preset: clang, ASan + UBSan) and runs each for
-# SECONDS (default 60) on a seed corpus from tests/data; fails on any crash, leak, timeout
-# or sanitizer report. Findings are kept in build/fuzz/findings/<target>/.
+# SECONDS (default 60), one per core at a time, on a seed corpus from tests/data; fails on
+# any crash, leak, timeout or sanitizer report. Findings are kept in build/fuzz/findings/<target>/.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     (targets: fuzz_mesh_obj ... fuzz_rig_gltf)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -53,30 +53,48 @@ generate_seeds() {
   esac
 }
 
-status=0
-summary=()
-for target in "${targets[@]}"; do
-  corpus="$build/corpus/$target"
-  findings="$build/findings/$target"
+# One target's run; its one-line result goes to findings/<target>/result.
+run_target() {
+  local target="$1" corpus="$build/corpus/$1" findings="$build/findings/$1"
   mkdir -p "$corpus" "$findings"
+  rm -f "$findings/result"
   while read -r f; do
     [[ -f "$f" ]] && cp "$f" "$corpus/seed_$(basename "$f")"
   done < <(seed_files "$target")
   generate_seeds "$corpus" "$target"
-  log="$findings/fuzz.log"
-  max_len=65536
+  local log="$findings/fuzz.log" max_len=65536
   [[ "$target" == fuzz_rig_gltf ]] && max_len=$((1024 * 1024))
-  echo "== $target: ${seconds}s"
   # -rss_limit_mb: the readers must stay within memory on any input; -timeout: none may
   # take more than 10 s on one input.
   if (cd "$findings" && "$build/tests/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
         -max_len="$max_len" -print_final_stats=1 "$corpus" >"fuzz.log" 2>&1); then
+    local runs
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
-    summary+=("$target: $runs executions, 0 crashes")
+    echo "$target: $runs executions, 0 crashes" >"$findings/result"
+  else
+    echo "FAILED" >"$findings/result"
+  fi
+}
+
+# A libFuzzer process runs on one core: the targets run side by side, one per core, each
+# for its full SECONDS.
+parallel="$(nproc)"
+for target in "${targets[@]}"; do
+  while (($(jobs -rp | wc -l) >= parallel)); do wait -n || true; done
+  echo "== $target: ${seconds}s"
+  run_target "$target" &
+done
+wait
+status=0
+summary=()
+for target in "${targets[@]}"; do
+  findings="$build/findings/$target"
+  if [[ "$(cat "$findings/result" 2>/dev/null)" == "$target: "* ]]; then
+    summary+=("$(cat "$findings/result")")
   else
     status=1
-    summary+=("$target: FAILED (see $log; reproducer in $findings)")
-    tail -40 "$log"
+    summary+=("$target: FAILED (see $findings/fuzz.log; reproducer in $findings)")
+    tail -40 "$findings/fuzz.log" 2>/dev/null || true
   fi
 done
 printf '%s\n' "${summary[@]}"

@@ -106,7 +106,10 @@ foreach(group ${BSC_TEST_GROUPS})
     # The viewer's library (worker, scene data, scripts) and the built executable.
     target_link_libraries(${group} PRIVATE bsc_viewer)
     target_compile_definitions(${group} PRIVATE BSC_VIEWER_PATH="$<TARGET_FILE:bsc-viewer>")
-    add_dependencies(${group} bsc-viewer)
+    # Only groups that start the executable wait for it (not the ThreadSanitizer build's).
+    if(text MATCHES "BSC_VIEWER_PATH")
+      add_dependencies(${group} bsc-viewer)
+    endif()
   endif()
   # Groups that run the command line (run_bsc or BSC_CLI_PATH) need it built; the others do
   # not wait for it (the ThreadSanitizer build then compiles no command-line code).
@@ -147,6 +150,7 @@ endforeach()
 # bsc-gltf-check FILE...: the client checks on any .glb / .gltf (scripts/check-gltf.sh).
 add_executable(bsc-gltf-check ${CMAKE_CURRENT_SOURCE_DIR}/tools/bsc_gltf_check.cpp)
 target_link_libraries(bsc-gltf-check PRIVATE bsc_test_support)
+bsc_driver_code(bsc-gltf-check)
 
 # bsc-subdivide IN OUT N: Loop subdivision (scripts/scale-check.sh builds its large meshes).
 add_executable(bsc-subdivide ${CMAKE_CURRENT_SOURCE_DIR}/tools/bsc_subdivide.cpp)

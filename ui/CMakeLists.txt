@@ -15,6 +15,7 @@ set_source_files_properties(${BSC_IMGUI_OPENGL3} PROPERTIES
 
 add_library(bsc_viewer STATIC ${BSC_VIEWER_SOURCES} ${BSC_IMGUI_OPENGL3})
 bsc_unity_build(bsc_viewer)
+bsc_driver_code(bsc_viewer)
 target_include_directories(bsc_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bsc_viewer
   PUBLIC bsc_engine bsc_pipeline glm::glm PkgConfig::IMGUI glfw CLI11::CLI11)
@@ -22,3 +23,4 @@ target_compile_definitions(bsc_viewer PRIVATE BSC_SOURCE_DIR="${CMAKE_SOURCE_DIR
 
 add_executable(bsc-viewer ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_link_libraries(bsc-viewer PRIVATE bsc_viewer)
+bsc_driver_code(bsc-viewer)
