@@ -138,7 +138,7 @@ std::vector<double> add_helper_bones(const Vertices& V, Skeleton& skeleton, Skin
   const SkinWeights articulated = weights;
   const double body_length = rms_radius(V);
   SurfaceTargets surface_targets =
-      surface_targets_of(frames, bounding_box(V).diagonal(), options.surface, options.threads);
+      surface_targets_of(frames, principal_box_diagonal(V), options.surface, options.threads);
   std::vector<Vertices> fit_targets(T);
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     if (cancel) cancel->throw_if_cancelled();

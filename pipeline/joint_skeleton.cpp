@@ -47,7 +47,7 @@ class Builder {
         edge_chain_[std::minmax(nodes[k], nodes[k + 1])] = static_cast<int>(c);
     }
     covered_.assign(g.chains.size(), 0);
-    diagonal_ = bounding_box(mesh.V).diagonal();
+    diagonal_ = principal_box_diagonal(mesh.V);
   }
 
   GraphPath path(int a, int b) const {

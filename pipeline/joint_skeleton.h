@@ -28,7 +28,8 @@ namespace bsc {
 struct JointSkeletonOptions {
   SkeletonGraphOptions graph;
   // Douglas-Peucker tolerance on non-limb chains and the bend a limb joint needs to be
-  // placed at a bend, in local radii; floored at min_tolerance * bounding-box diagonal.
+  // placed at a bend, in local radii; floored at min_tolerance * the mesh's principal box
+  // diagonal (mesh.h: no turn of the mesh changes it).
   double bend_tolerance = 0.5;
   double min_tolerance = 0.01;
   bool recognise_human = true;

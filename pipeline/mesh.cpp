@@ -1,5 +1,6 @@
 #include "mesh.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 namespace bsc {
@@ -16,6 +17,15 @@ double rms_radius(const Vertices& V) {
   if (V.rows() == 0) return 0.0;
   const Eigen::RowVector3d centroid = V.colwise().mean();
   return std::sqrt((V.rowwise() - centroid).squaredNorm() / static_cast<double>(V.rows()));
+}
+
+double principal_box_diagonal(const Vertices& V) {
+  if (V.rows() == 0) return 0.0;
+  const Eigen::RowVector3d centroid = V.colwise().mean();
+  const Eigen::MatrixXd X = V.rowwise() - centroid;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(X.transpose() * X);
+  const Eigen::MatrixXd along = X * eig.eigenvectors();  // coordinates on the axes
+  return (along.colwise().maxCoeff() - along.colwise().minCoeff()).norm();
 }
 
 Eigen::VectorXd face_areas(const Vertices& V, const Faces& F) {

@@ -28,6 +28,10 @@ BoundingBox bounding_box(const Vertices& V);
 // Root-mean-square distance of the points from their centroid: a size that depends neither
 // on where the points are nor, unlike the bounding box's diagonal, on how they are turned.
 double rms_radius(const Vertices& V);
+// Diagonal of the points' box along their principal axes (the eigenvectors of their
+// covariance): about the bounding box's diagonal for a body standing along the axes, but
+// the same however the body is turned. The length scale of the method's tolerances.
+double principal_box_diagonal(const Vertices& V);
 Eigen::VectorXd face_areas(const Vertices& V, const Faces& F);
 double surface_area(const Vertices& V, const Faces& F);
 // Unit face normals (zero for degenerate faces).

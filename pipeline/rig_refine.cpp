@@ -308,7 +308,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
   // Surfaces: the targets the fit uses are the map's targets blended with closest surface
   // points, recomputed every iteration.
   SurfaceTargets surface_targets = surface_targets_of(
-      frames, bounding_box(V).diagonal(), surface_target_options(options), options.threads);
+      frames, principal_box_diagonal(V), surface_target_options(options), options.threads);
   std::vector<Vertices> fit_targets(T);
   auto update_targets = [&](int t) { fit_targets[t] = surface_targets.targets(t, skinned[t]); };
 

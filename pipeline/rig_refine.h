@@ -59,7 +59,8 @@ struct RigRefineOptions {
   // joint error 0.31 %; with the extracted skeleton 0.947 -> 0.974 % (4.0: 0.997 %).
   double subtree_pivot_weight = 2.0;
   // With surfaces: the share of each target taken from the closest surface point (the
-  // rest stays with the map's target), and the largest accepted distance (x bbox diagonal).
+  // rest stays with the map's target), and the largest accepted distance (x the bind mesh's
+  // principal box diagonal, mesh.h).
   // 0 leaves the surfaces unread. Measured with 0.7 against 0, the rig fitted to the final
   // map's target vertices (JobOptions::fit_to_map): crane, 175 frames: skinning RMSE 1.83 /
   // 1.82 %, CV max 4.9 / 3.9 %, refinement 4.3 / 1.1 s (k-d tree search); crane as half its points:

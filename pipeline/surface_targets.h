@@ -17,7 +17,8 @@ struct SurfaceTargetOptions {
   // Share of each target taken from the closest surface point (the rest stays with the
   // map's target); 0 leaves the surfaces unread.
   double surface_weight = 0.7;
-  // Largest accepted distance to the surface point, x the bind mesh's bbox diagonal.
+  // Largest accepted distance to the surface point, x the bind mesh's principal box
+  // diagonal (mesh.h).
   double max_distance = 0.04;
   // The surface point's normal must agree this well with the normal at the map target.
   double min_normal_dot = 0.5;
