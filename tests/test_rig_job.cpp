@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gltf_import.h"
+#include "mesh_io.h"
 #include "test_support.h"
 
 namespace bsc {
@@ -121,6 +122,19 @@ TEST(RigJob, GivenCesiumSkeletonLandsOnTheTrueJoints) {
             << e["skinning_rmse_percent_of_diagonal"].get<double>() << " % of the diagonal\n";
   EXPECT_LE(e["joint_error_body_height_mean"].get<double>(), 0.02);  // the bound
   EXPECT_GE(e["inside_rate"].get<double>(), 0.95);
+  // The height is the extent along --up (y unless told): the same errors in another unit.
+  const auto along_z =
+      evaluate(out, bundled_frames(), {"--joints", truth_joints.string(), "--up", "z"});
+  const Vertices V0 = load_mesh(bundled_frames() / "frame_000.obj").mesh.V;
+  const Eigen::Vector3d extent = V0.colwise().maxCoeff() - V0.colwise().minCoeff();
+  EXPECT_NEAR(e["body_height"].get<double>(), extent.y(), 1e-9);
+  EXPECT_NEAR(along_z["body_height"].get<double>(), extent.z(), 1e-9);
+  EXPECT_NEAR(along_z["joint_error_body_height_mean"].get<double>() * extent.z(),
+              e["joint_error_body_height_mean"].get<double>() * extent.y(), 1e-9);
+  EXPECT_EQ(
+      test::run_bsc({"eval-rig", out.string(), "--joints", truth_joints.string(), "--up", "w"}, 60)
+          .exit_code,
+      2);
 }
 
 }  // namespace

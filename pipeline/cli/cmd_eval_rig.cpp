@@ -132,6 +132,7 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
     bool json = false;
     bool keep_order = false;
     bool regions = false;
+    std::string up = "y";
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("DIR", o->dir, "Output directory of bsc rig (skeletons.json, rig.glb)")->required();
@@ -142,6 +143,11 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--joints", o->joints, "Ground-truth joints file ({joint_names, frames: [{joints}]}), in frame order");
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_flag("--keep-order", o->keep_order, "Keep --truth in the given order");
+  cmd->add_option("--up", o->up,
+                  "The capture's up axis (x, y or z): the body height that joint errors are "
+                  "given in is frame 0's extent along it")
+      ->check(CLI::IsMember({"x", "y", "z"}))
+      ->capture_default_str();
   cmd->add_flag(
          "--regions", o->regions,
          "Also the skinning error per skeleton region (each vertex's main joint): along the true "
@@ -204,7 +210,7 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
         if (truth.frames.size() != seq.frames.size())
           throw InputError(o->joints, "has " + std::to_string(truth.frames.size()) + " frames, the rig " +
                                           std::to_string(seq.frames.size()));
-        // Joints by name; the body height is frame 0's bounding-box extent along y (up):
+        // Joints by name; the body height is frame 0's bounding-box extent along --up (y):
         // the first truth frame when given, else the rig's bind mesh.
         std::vector<std::pair<int, int>> pairs;  // (rig joint, truth joint)
         for (size_t a = 0; a < seq.names.size(); ++a)
@@ -212,10 +218,12 @@ void add_eval_rig_command(CLI::App& app, CommandRun& run) {
             if (seq.names[a] == truth.names[b]) pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
         if (pairs.empty()) throw InputError(o->joints, "no joint name in common with the rig's skeleton");
         double height = 0;
+        const int up = o->up[0] - 'x';
         if (!o->truth.empty()) {
-          height = bounding_box(load_mesh(expand_sequence(o->truth, o->keep_order).front()).mesh.V).extent().y();
+          height = bounding_box(load_mesh(expand_sequence(o->truth, o->keep_order).front()).mesh.V)
+                       .extent()[up];
         } else {
-          height = bounding_box(import_rig_gltf(dir / "rig.glb").bind_mesh.V).extent().y();
+          height = bounding_box(import_rig_gltf(dir / "rig.glb").bind_mesh.V).extent()[up];
         }
         double total = 0;
         int count = 0;
