@@ -18,12 +18,9 @@ namespace {
 // (A + eps I)^-1 = M^1/2 (L + eps M)^-1 M^1/2, one Cholesky solve per product.
 class ShiftInvertOp {
  public:
-  using Scalar = double;
   ShiftInvertOp(const SparseCholesky& factor, const Eigen::VectorXd& sqrt_mass)
       : factor_(factor), sqrt_mass_(sqrt_mass), scaled_(sqrt_mass.size()) {}
   Eigen::Index rows() const { return sqrt_mass_.size(); }
-  Eigen::Index cols() const { return sqrt_mass_.size(); }
-  void set_shift(double) {}  // the factorisation is built for the one shift in use
   void perform_op(const double* x_in, double* y_out) const {
     const Eigen::Index n = rows();
     scaled_ = sqrt_mass_.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x_in, n));
@@ -55,7 +52,7 @@ class DeflatedOp {
   DeflatedOp(const ShiftInvertOp& op, const Eigen::MatrixXd& Q) : op_(op), Q_(Q), c_(Q.cols()) {}
   Eigen::Index rows() const { return Q_.rows(); }
   Eigen::Index cols() const { return Q_.rows(); }
-  void set_shift(double) {}
+  void set_shift(double) {}  // the factorisation is built for the one shift in use
   void perform_op(const double* x_in, double* y_out) const {
     op_.perform_op(x_in, y_out);
     if (Q_.cols() == 0) return;

@@ -125,8 +125,8 @@ TEST(RigJob, GivenCesiumSkeletonLandsOnTheTrueJoints) {
   // The height is the extent along --up (y unless told): the same errors in another unit.
   const auto along_z =
       evaluate(out, bundled_frames(), {"--joints", truth_joints.string(), "--up", "z"});
-  const Vertices V0 = load_mesh(bundled_frames() / "frame_000.obj").mesh.V;
-  const Eigen::Vector3d extent = V0.colwise().maxCoeff() - V0.colwise().minCoeff();
+  const Eigen::Vector3d extent =
+      bounding_box(load_mesh(bundled_frames() / "frame_000.obj").mesh.V).extent();
   EXPECT_NEAR(e["body_height"].get<double>(), extent.y(), 1e-9);
   EXPECT_NEAR(along_z["body_height"].get<double>(), extent.z(), 1e-9);
   EXPECT_NEAR(along_z["joint_error_body_height_mean"].get<double>() * extent.z(),
