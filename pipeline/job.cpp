@@ -251,6 +251,9 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
     if (!skip_placed_by_rig || !frames[used[r]]->placed_by_rig) todo.push_back(static_cast<int>(r));
   std::atomic<int> done{0};
   const int total = static_cast<int>(todo.size());
+  // The rig's placement is mapped as it is (JobOptions::rig_round_registration_iterations).
+  JobOptions round = options;
+  round.correspondence.tracking_iterations = options.rig_round_registration_iterations;
   if (progress) progress({"rig registration", 0, total});
   parallel_for(total, options.threads, [&](int n) {
     cancel.throw_if_cancelled();
@@ -260,7 +263,7 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
     prior.index = old.index;
     prior.aligned = skin_vertices(rig, rig.frames[r].global);
     prior.symmetry_confidence = old.symmetry_confidence;
-    auto tracked = track_frame(source, prior, old, options, cancel);
+    auto tracked = track_frame(source, prior, old, round, cancel);
     const double old_cost =
         old.quality.count("alignment_cost") ? old.quality.at("alignment_cost") : 0;
     if (tracked->ok() &&
@@ -381,7 +384,7 @@ Rig rig_with_rounds(const SourceResult& source,
                     std::vector<std::shared_ptr<const FrameResult>>& frames,
                     const JobOptions& options, const CancelToken& cancel,
                     const ProgressCallback& progress, std::vector<double>* fit_history,
-                    std::map<std::string, double>* timings_ms) {
+                    std::map<std::string, double>* timings_ms, RigRoundsSummary* summary) {
   // A rig that a round follows only places the round's registrations: its joints are not
   // written, so they need not be pulled inside the frames. `bsc rig` skinning RMSE: crane
   // 1.5097 -> 1.5097 % (2-2.5 s of wall time saved), CesiumMan extracted 1.156 -> 1.140 %,
@@ -394,24 +397,55 @@ Rig rig_with_rounds(const SourceResult& source,
   const int first_round = all_placed ? 2 : 1;
   JobOptions placing = options;
   if (options.rig_rounds >= first_round) placing.joints_inside = false;
+  RigRoundsSummary local_summary;
+  RigRoundsSummary& rounds = summary ? *summary : local_summary;
+  rounds = {};
+  std::vector<double> history;
   if (progress) progress({"rig", 0, 1});
-  Rig rig = assemble_rig(source, frames, options.rig_rounds >= first_round ? placing : options,
-                         &cancel, fit_history, timings_ms);
+  bool placing_rig = options.rig_rounds >= first_round;
+  Rig rig =
+      assemble_rig(source, frames, placing_rig ? placing : options, &cancel, &history, timings_ms);
   if (progress) progress({"rig", 1, 1});
+  if (!history.empty()) rounds.fit_rmse.push_back(history.back());
   for (int round = first_round; round <= options.rig_rounds; ++round) {
     const std::string prefix = "rig round " + std::to_string(round) + ": ";
     const auto start = std::chrono::steady_clock::now();
-    frames = register_frames_to_rig(source, rig, frames, options, cancel, progress, round == 1);
+    auto registered =
+        register_frames_to_rig(source, rig, frames, options, cancel, progress, round == 1);
     if (timings_ms) (*timings_ms)[prefix + "registration"] = elapsed_ms(start);
     if (progress) progress({"rig", 0, 1});
-    if (fit_history) fit_history->clear();
     std::map<std::string, double> round_timings;
-    rig = assemble_rig(source, frames, round < options.rig_rounds ? placing : options, &cancel,
-                       fit_history, &round_timings);
+    std::vector<double> round_history;
+    const bool last = round == options.rig_rounds;
+    Rig next = assemble_rig(source, registered, last ? options : placing, &cancel, &round_history,
+                            &round_timings);
     if (timings_ms)
       for (const auto& [stage, ms] : round_timings) (*timings_ms)[prefix + stage] = ms;
     if (progress) progress({"rig", 1, 1});
+    ++rounds.rounds_run;
+    // From the second round on, the last rig was fitted to maps made as this round's are
+    // (from a rig's placement), so the two fits compare: a round that fits worse is undone.
+    const bool comparable = round >= 2 && !history.empty() && !round_history.empty();
+    if (!round_history.empty()) rounds.fit_rmse.push_back(round_history.back());
+    if (comparable && !(round_history.back() < history.back())) break;
+    frames = std::move(registered);
+    rig = std::move(next);
+    history = std::move(round_history);
+    placing_rig = !last;
+    ++rounds.rounds_kept;
   }
+  // The rig kept placed a round that was undone: assembled again as the final rig (joints
+  // pulled inside), from the same frames.
+  if (placing_rig) {
+    if (progress) progress({"rig", 0, 1});
+    std::map<std::string, double> final_timings;
+    history.clear();
+    rig = assemble_rig(source, frames, options, &cancel, &history, &final_timings);
+    if (timings_ms)
+      for (const auto& [stage, ms] : final_timings) (*timings_ms)["final rig: " + stage] = ms;
+    if (progress) progress({"rig", 1, 1});
+  }
+  if (fit_history) *fit_history = history;
   return rig;
 }
 

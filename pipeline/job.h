@@ -93,8 +93,24 @@ struct JobOptions {
   //   1 round, first pass 0 map rounds:           1.578 %, 37.0 + 23.7 s
   //   1 round, first pass 2 map rounds:           1.509 %, 57.6 + 26.8 s
   //   2 rounds, first pass 2 map rounds:          1.441 %, 57.6 + 2 x 24 s
-  int rig_rounds = 1;
+  // Since 2026-12-21 a round maps each frame straight from the rig's placement
+  // (rig_round_registration_iterations), and rounds pay again: crane 1 / 2 / 3 rounds
+  // 1.302 / 1.209 / 1.165 %, each round about 34 s of wall time; CesiumMan with its given
+  // skeleton 0.394 / 0.346 / 0.330 %. From the second round on, a round is kept only when
+  // the refined rig fits the round's maps more closely than the last rig fitted its own
+  // (RigRefineOptions' fit RMSE): the rounds alternate rig and maps, and a round that
+  // leaves them further apart has stopped converging. CesiumMan with the extracted skeleton,
+  // whose rig cannot follow the walk as well: fit 0.00804 / 0.00852 / 0.00890 (x diagonal),
+  // skinning RMSE 0.981 / 1.078 / 1.219 %, so its second round is not kept; crane fit
+  // 0.00944 / 0.00906 / 0.00895.
+  int rig_rounds = 2;
   int first_pass_map_rounds = 0;
+  // Registration steps of a rig round from the rig's placement before its map (the
+  // correspondence's map rounds follow either way). The rig pools the whole sequence and
+  // places a frame better along its surface than the registration then moves it: crane, one
+  // round, 20 / 10 / 3 / 1 / 0 steps: skinning RMSE 1.344 / 1.319 / 1.303 / 1.303 / 1.302 %;
+  // CesiumMan with its given skeleton 0.415 -> 0.394 % (10 -> 0), extracted 0.986 -> 0.981 %.
+  int rig_round_registration_iterations = 0;
   // Sequences (run_rig_job): keyframes. Every `keyframe_stride`-th frame (and the last) is
   // found on its own, and a rig is assembled from those alone; every frame between two
   // keyframes starts its registration from that rig posed between them (each bone's
@@ -220,14 +236,21 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
 // register_frames_to_rig and assemble_rig again. The first round registers only the frames
 // not yet placed by a rig (FrameResult::placed_by_rig), and is left out when there is none.
 // `frames` ends as the frames the returned rig was assembled from. Progress: a "rig" stage per
-// assembly and the rounds' "rig registration". *fit_history gets the last assembly's fit;
+// assembly and the rounds' "rig registration". *fit_history gets the returned rig's fit;
 // *timings_ms the first assembly's stages, then each round's prefixed "rig round N: " (its
-// registration as "rig round N: registration").
+// registration as "rig round N: registration"). A round from the second on that does not
+// bring rig and maps closer (JobOptions::rig_rounds) is undone, and no further round runs.
+struct RigRoundsSummary {
+  int rounds_run = 0;            // rounds made, including one undone
+  int rounds_kept = 0;           // rounds whose frames and rig were kept
+  std::vector<double> fit_rmse;  // refined fit (x diagonal) of each assembly, in order
+};
 Rig rig_with_rounds(const SourceResult& source,
                     std::vector<std::shared_ptr<const FrameResult>>& frames,
                     const JobOptions& options, const CancelToken& cancel,
                     const ProgressCallback& progress = {},
                     std::vector<double>* fit_history = nullptr,
-                    std::map<std::string, double>* timings_ms = nullptr);
+                    std::map<std::string, double>* timings_ms = nullptr,
+                    RigRoundsSummary* summary = nullptr);
 
 }  // namespace bsc

@@ -329,7 +329,9 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   if (summary.frames_done == 0) throw InputError(input.source, "no frame could be processed");
 
   std::vector<double> fit_history;
-  Rig rig = rig_with_rounds(*source, frames, options, cancel, progress, &fit_history, &job_timings);
+  RigRoundsSummary rounds;
+  Rig rig = rig_with_rounds(*source, frames, options, cancel, progress, &fit_history, &job_timings,
+                            &rounds);
   phase_start = std::chrono::steady_clock::now();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -380,6 +382,9 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     report["quality"]["bone_length_cv_max"] = cv.max_cv;
     report["quality"]["inside_rate"] = inside_rate;
     report["quality"]["helper_bones"] = rig.skeleton.size() - rig.skeleton.skeleton_size();
+    report["quality"]["rig_rounds_run"] = rounds.rounds_run;
+    report["quality"]["rig_rounds_kept"] = rounds.rounds_kept;
+    report["quality"]["rig_round_fit_rmse"] = rounds.fit_rmse;
   }
   lap("written skeletons' figures");
   // Wall time of the job's phases (the frames' own stages are under each frame).

@@ -49,5 +49,40 @@ TEST(RigRounds, ARoundFromTheRigBringsTheBundledWalkCloserToTheTruth) {
   EXPECT_EQ(one.report["quality"]["skipped_frames"].get<int>(), 0);
 }
 
+// From the second round on, a round is kept only when its rig fits its maps more closely
+// than the last kept rig fitted its own, and the first round that does not ends the rounds
+// (JobOptions::rig_rounds). The report lists each assembly's fit, so the rule can be
+// checked from outside whichever way the walk's rounds go.
+TEST(RigRounds, ARoundThatFitsNoCloserIsUndoneAndEndsTheRounds) {
+  const fs::path frames = test::source_dir() / "assets" / "cesiumman" / "frames";
+  test::TempDir dir;
+  const int asked = 4;
+  const RoundRun run = rig_with_rounds(frames, dir / "four", asked);
+  const auto& q = run.report["quality"];
+  const int made = q["rig_rounds_run"].get<int>();
+  const int kept = q["rig_rounds_kept"].get<int>();
+  const auto fits = q["rig_round_fit_rmse"].get<std::vector<double>>();
+  std::cout << "[ info ] rounds made " << made << ", kept " << kept << ", fits";
+  for (double f : fits) std::cout << " " << f;
+  std::cout << "\n";
+  ASSERT_GE(made, 1);
+  ASSERT_LE(made, asked);
+  ASSERT_EQ(fits.size(), static_cast<size_t>(made) + 1);  // the first rig's, then each round's
+  ASSERT_GE(kept, 1);  // the first round is not judged: its maps are made differently
+  ASSERT_LE(kept, made);
+  for (int r = 2; r <= kept; ++r) EXPECT_LT(fits[r], fits[r - 1]) << "round " << r << " kept";
+  if (kept < made) {
+    // Exactly one round was undone, and it fitted no closer than the one before it.
+    EXPECT_EQ(made, kept + 1);
+    EXPECT_GE(fits[made], fits[kept]);
+  } else {
+    EXPECT_EQ(made, asked);
+  }
+  // The rig written is the last kept round's.
+  EXPECT_DOUBLE_EQ(q["skinning_fit_rmse"].get<double>(), fits[kept]);
+  EXPECT_EQ(q["skipped_frames"].get<int>(), 0);
+  EXPECT_EQ(run.evaluation["inside_rate"].get<double>(), 1.0);
+}
+
 }  // namespace
 }  // namespace bsc

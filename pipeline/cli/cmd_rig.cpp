@@ -55,8 +55,10 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
                   "never, extracted (only an extracted skeleton; default) or always")
       ->check(CLI::IsMember({"never", "extracted", "always"}));
   cmd->add_option("--rig-rounds", o->rig_rounds,
-                  "Times every frame is registered again from the assembled rig and the rig "
-                  "assembled again (0: none; each round costs about 0.3 s of CPU per frame)")
+                  "Times every frame is mapped again from where the assembled rig places it and "
+                  "the rig assembled again (0: none; default 2; each round costs about 0.4 s of "
+                  "CPU per frame; from the second on, a round that fits the rig to its maps no "
+                  "closer than the last is undone and ends the rounds)")
       ->check(CLI::Range(0, 10));
   cmd->add_option(
          "--helper-bones", o->helper_bones,
