@@ -137,6 +137,30 @@ TEST(Correspondence, MapRoundsBringTheMapCloserToTheTruth) {
   EXPECT_LT(with_rounds, 0.95 * without);
 }
 
+// A rig round maps a frame straight from where the rig places the source
+// (JobOptions::rig_round_registration_iterations 0): from a placement that is right (the
+// walk's frames share the source's connectivity, so the true one is the target's own
+// vertices), that map is the identity nearly everywhere, and the flow and map rounds that
+// follow do not slide it away.
+TEST(Correspondence, MappingStraightFromATruePlacementKeepsIt) {
+  CorrespondenceOptions options;
+  options.tracking_iterations = 0;
+  const Mesh source = bundled_frame(0);
+  const ShapeFeatures s = shape_features(source, options, true);
+  for (int k : {7, 19}) {
+    const Mesh target = bundled_frame(k);
+    const auto r = correspond_from_prior(s, target, target.V, options);
+    expect_dense(r, source, target);
+    int exact = 0;
+    for (int i = 0; i < source.num_vertices(); ++i) exact += r.map[i] == i;
+    const MapError e = error_of(target, r.map, identity(target.num_vertices()));
+    std::cout << "[ info ] frame " << k << ": " << exact << " of " << source.num_vertices()
+              << " vertices mapped to themselves, mean error " << e.mean << "\n";
+    EXPECT_GT(exact, 0.95 * source.num_vertices()) << "frame " << k;
+    EXPECT_LT(e.mean, 2e-3) << "frame " << k;
+  }
+}
+
 // A source's stored base-pair angles (built once for a sequence) are the ones a frame
 // would compute itself: the same map with the table as without it.
 TEST(Correspondence, StoredBasePairAnglesGiveTheSameMap) {
