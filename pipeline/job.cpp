@@ -414,21 +414,23 @@ Rig rig_with_rounds(const SourceResult& source,
         register_frames_to_rig(source, rig, frames, options, cancel, progress, round == 1);
     if (timings_ms) (*timings_ms)[prefix + "registration"] = elapsed_ms(start);
     if (progress) progress({"rig", 0, 1});
+    // From the second round on, the last rig was fitted to maps made as this round's are
+    // (from a rig's placement), so the two fits compare: a round that fits worse is undone.
+    // A round that cannot be undone lets the last frames go at once (their meshes).
+    const bool judged = round >= 2 && !history.empty();
+    if (!judged) frames = std::move(registered);
     std::map<std::string, double> round_timings;
     std::vector<double> round_history;
     const bool last = round == options.rig_rounds;
-    Rig next = assemble_rig(source, registered, last ? options : placing, &cancel, &round_history,
-                            &round_timings);
+    Rig next = assemble_rig(source, judged ? registered : frames, last ? options : placing, &cancel,
+                            &round_history, &round_timings);
     if (timings_ms)
       for (const auto& [stage, ms] : round_timings) (*timings_ms)[prefix + stage] = ms;
     if (progress) progress({"rig", 1, 1});
     ++rounds.rounds_run;
-    // From the second round on, the last rig was fitted to maps made as this round's are
-    // (from a rig's placement), so the two fits compare: a round that fits worse is undone.
-    const bool comparable = round >= 2 && !history.empty() && !round_history.empty();
     if (!round_history.empty()) rounds.fit_rmse.push_back(round_history.back());
-    if (comparable && !(round_history.back() < history.back())) break;
-    frames = std::move(registered);
+    if (judged && !round_history.empty() && !(round_history.back() < history.back())) break;
+    if (judged) frames = std::move(registered);
     rig = std::move(next);
     history = std::move(round_history);
     placing_rig = !last;
