@@ -222,8 +222,9 @@ Rig assemble_rig(const SourceResult& source,
                  std::vector<double>* fit_history = nullptr,
                  std::map<std::string, double>* timings_ms = nullptr);
 
-// One rig round (JobOptions::rig_rounds): every frame the rig was assembled from is
-// registered again from the rig's skinned source on it (track_frame), and keeps the new
+// One rig round (JobOptions::rig_rounds): every frame the rig was assembled from is mapped
+// again from the rig's skinned source on it (track_frame, with
+// JobOptions::rig_round_registration_iterations registration steps), and keeps the new
 // result unless it aligns far worse (tracking_cost_ratio / margin) or fails. Other frames
 // are returned as they were. `rig` must come from assemble_rig(source, frames, ...).
 std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
