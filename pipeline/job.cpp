@@ -98,7 +98,7 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
 }
 
 Vertices rig_fit_targets(const FrameResult& frame, const JobOptions& options) {
-  const Vertices& target_V = frame.mesh.V;  // what the map indexes (a point set: its points)
+  const Vertices& target_V = frame.mesh->V;  // what the map indexes (a point set: its points)
   if (!options.fit_to_map || frame.map.size() != static_cast<size_t>(frame.aligned.rows()))
     return frame.aligned;
   Vertices targets(frame.aligned.rows(), 3);
@@ -126,12 +126,12 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
 
   auto t = std::chrono::steady_clock::now();
   frame.joints = transfer_joints(source.skeleton, source.mesh.V, source.joint_groups, frame.map,
-                                 frame.mesh.V, options.transfer);
+                                 frame.mesh->V, options.transfer);
   const Vertices fit_targets = rig_fit_targets(frame, options);
   frame.global = bone_transforms(source.skeleton, source.mesh.V, fit_targets, source.bone_region,
                                  frame.joints);
   frame.timings_ms["transfer"] = elapsed_ms(t);
-  const Mesh& surface = frame.surface ? *frame.surface : frame.mesh;
+  const Mesh& surface = frame.surface ? *frame.surface : *frame.mesh;
   if (surface.num_faces() > 0) {
     const Eigen::VectorXd winding = winding_numbers(surface.V, surface.F, frame.joints, 1);
     int inside = 0;
@@ -162,7 +162,8 @@ const ShapeFeatures& point_set_source_features(const SourceResult& source,
   return *lazy.features;
 }
 
-std::shared_ptr<FrameResult> new_frame(int index, const std::string& file, Mesh target) {
+std::shared_ptr<FrameResult> new_frame(int index, const std::string& file,
+                                       std::shared_ptr<const Mesh> target) {
   auto frame = std::make_shared<FrameResult>();
   frame->index = index;
   frame->file = file;
@@ -176,7 +177,16 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
                                                  const std::string& file, Mesh target,
                                                  const JobOptions& options,
                                                  const CancelToken& cancel) {
-  auto frame = new_frame(index, file, std::move(target));
+  return process_frame(source, index, file, std::make_shared<const Mesh>(std::move(target)),
+                       options, cancel);
+}
+
+std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index,
+                                                 const std::string& file,
+                                                 std::shared_ptr<const Mesh> target,
+                                                 const JobOptions& options,
+                                                 const CancelToken& cancel) {
+  auto frame = new_frame(index, file, target ? std::move(target) : std::make_shared<const Mesh>());
   cancel.throw_if_cancelled();
   if (!source.features || source.skeleton.size() == 0) {
     frame->error = file + ": the source has no skeleton or features to transfer";
@@ -184,11 +194,11 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
   }
   try {
     const auto start = std::chrono::steady_clock::now();
-    const ShapeFeatures features = target_features(frame->mesh, options.correspondence, &cancel);
+    const ShapeFeatures features = target_features(*frame->mesh, options.correspondence, &cancel);
     for (const auto& [stage, ms] : features.timings_ms)
       frame->timings_ms["features: " + stage] = ms;
     const ShapeFeatures* source_features = source.features.get();
-    if (frame->mesh.is_point_set()) {
+    if (frame->mesh->is_point_set()) {
       frame->surface = std::make_shared<const Mesh>(features.mesh);
       source_features = &point_set_source_features(source, options.correspondence);
     }
@@ -216,12 +226,12 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
   frame->surface = frame_in.surface;
   try {
     const auto start = std::chrono::steady_clock::now();
-    const bool point_set = frame->mesh.is_point_set();
+    const bool point_set = frame->mesh->is_point_set();
     if (point_set && !frame->surface)
-      frame->surface = std::make_shared<const Mesh>(point_set_surface(frame->mesh.V));
+      frame->surface = std::make_shared<const Mesh>(point_set_surface(frame->mesh->V));
     CorrespondenceResult r = correspond_from_prior(
         point_set ? point_set_source_features(source, options.correspondence) : *source.features,
-        point_set ? *frame->surface : frame->mesh, neighbour.aligned, options.correspondence,
+        point_set ? *frame->surface : *frame->mesh, neighbour.aligned, options.correspondence,
         &cancel);
     r.confidence = neighbour.symmetry_confidence;
     frame->symmetry = "from neighbouring frame " + std::to_string(neighbour.index);
@@ -308,7 +318,9 @@ Rig assemble_rig(const SourceResult& source,
     if (options.refine_rig) {
       RigFitFrame frame;
       frame.targets = rig_fit_targets(*f, options);
-      frame.surface = f->surface ? f->surface.get() : f->mesh.num_faces() > 0 ? &f->mesh : nullptr;
+      frame.surface = f->surface                 ? f->surface.get()
+                      : f->mesh->num_faces() > 0 ? f->mesh.get()
+                                                 : nullptr;
       frame.joints = f->joints;
       frame.global = f->global;
       fit.push_back(std::move(frame));
@@ -358,11 +370,11 @@ Rig assemble_rig(const SourceResult& source,
     const std::vector<int> parents = source.skeleton.parents();
     parallel_for(static_cast<int>(used.size()), options.threads, [&](int t) {
       const FrameResult& f = *used[t];
-      const Mesh& surface = f.surface ? *f.surface : f.mesh;
+      const Mesh& surface = f.surface ? *f.surface : *f.mesh;
       // A point set's surface is an estimate from its rings: thin parts (a hand, a foot
       // of half the points) test "outside" more often than they are, and shortening bones
       // to them made the written bone lengths vary (crane as half its points: CV 3.1 %).
-      pull_joints_inside(rig.frames[t].global, f.joints, surface, parents, f.mesh.is_point_set());
+      pull_joints_inside(rig.frames[t].global, f.joints, surface, parents, f.mesh->is_point_set());
     });
   }
   lap("joints inside");

@@ -164,7 +164,9 @@ struct SourceResult {
 struct FrameResult {
   int index = 0;  // position in the input sequence
   std::string file;
-  Mesh mesh;  // a point set (no faces) for a point-set target
+  // The frame as loaded (a point set, no faces, for a point-set target), never null: shared
+  // by the frame's successive results (rig rounds, repairs), which only read it.
+  std::shared_ptr<const Mesh> mesh = std::make_shared<const Mesh>();
   // A point-set target's surface: the points with the mesh reconstructed from their
   // one-rings (for closest-point fits and inside tests); null for a mesh target.
   std::shared_ptr<const Mesh> surface;
@@ -194,6 +196,12 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
 // faces). Never throws for a bad frame: the problem goes into FrameResult::error.
 std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index,
                                                  const std::string& file, Mesh target,
+                                                 const JobOptions& options,
+                                                 const CancelToken& cancel);
+// The same for a mesh already held (FrameResult::mesh), which the result then shares.
+std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index,
+                                                 const std::string& file,
+                                                 std::shared_ptr<const Mesh> target,
                                                  const JobOptions& options,
                                                  const CancelToken& cancel);
 

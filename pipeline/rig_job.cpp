@@ -48,8 +48,8 @@ nlohmann::ordered_json report_json(const SourceResult& source,
       list.push_back(e);
       continue;
     }
-    e["vertices"] = f->mesh.num_vertices();
-    if (f->mesh.is_point_set()) e["point_set"] = true;
+    e["vertices"] = f->mesh->num_vertices();
+    if (f->mesh->is_point_set()) e["point_set"] = true;
     e["symmetry"] = f->symmetry;
     e["symmetry_confidence"] = f->symmetry_confidence;
     e["timings_ms"] = f->timings_ms;
@@ -111,7 +111,7 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   auto process = [&](int i, const JobOptions& mesh_pass) -> std::shared_ptr<const FrameResult> {
     auto loaded = load_frame(i);
     if (!loaded->ok()) return loaded;
-    const bool point_set = loaded->mesh.is_point_set();
+    const bool point_set = loaded->mesh->is_point_set();
     return process_frame(source, i, loaded->file, std::move(loaded->mesh),
                          point_set ? first_pass : mesh_pass, cancel);
   };
@@ -129,7 +129,7 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   // against 1.71 % without keyframes, a wrong left/right choice left in frames 86-88).
   bool point_sets = false;
   for (const auto& f : key_frames)
-    if (f->ok() && f->mesh.is_point_set()) point_sets = true;
+    if (f->ok() && f->mesh->is_point_set()) point_sets = true;
   if (point_sets) {
     for (size_t k = 0; k < keys.size(); ++k) frames[keys[k]] = key_frames[k];
     std::vector<int> rest;
@@ -183,7 +183,7 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
     auto loaded = load_frame(i);
     if (!loaded->ok()) {
       result = loaded;
-    } else if (ra >= 0 && rb >= 0 && !loaded->mesh.is_point_set() &&
+    } else if (ra >= 0 && rb >= 0 && !loaded->mesh->is_point_set() &&
                placement_jump(*key_frames[k - 1], *key_frames[k]) <= options.keyframe_max_gap) {
       const double t = static_cast<double>(i - keys[k - 1]) / (keys[k] - keys[k - 1]);
       const auto& ga = key_rig.frames[ra].global;
@@ -255,7 +255,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     frame->index = i;
     frame->file = input.frames[i].string();
     try {
-      frame->mesh = load_target(input.frames[i], options.load, options.frames_as_points).mesh;
+      frame->mesh = std::make_shared<const Mesh>(
+          load_target(input.frames[i], options.load, options.frames_as_points).mesh);
     } catch (const InputError& e) {
       frame->error = e.what();
     }
@@ -366,7 +367,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     std::vector<double> inside(written.size(), 0.0);
     parallel_for(static_cast<int>(written.size()), options.threads, [&](int w) {
       const FrameResult& frame = *frames[written_frame[w]];
-      const Mesh& mesh = frame.surface ? *frame.surface : frame.mesh;
+      const Mesh& mesh = frame.surface ? *frame.surface : *frame.mesh;
       if (mesh.num_faces() == 0) return;
       const Eigen::VectorXd wn = winding_numbers(mesh.V, mesh.F, written[w], 1);
       for (Eigen::Index j = 0; j < wn.size(); ++j)

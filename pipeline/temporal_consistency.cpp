@@ -10,7 +10,7 @@ namespace bsc {
 
 double placement_jump(const FrameResult& a, const FrameResult& b) {
   const Eigen::Index n = std::min(a.aligned.rows(), b.aligned.rows());
-  const Mesh& surface = b.surface ? *b.surface : b.mesh;  // a point set's ring mesh
+  const Mesh& surface = b.surface ? *b.surface : *b.mesh;  // a point set's ring mesh
   if (n == 0 || surface.num_faces() == 0) return 0.0;
   std::vector<double> d(n);
   for (Eigen::Index i = 0; i < n; ++i) d[i] = (a.aligned.row(i) - b.aligned.row(i)).norm();
@@ -43,7 +43,7 @@ std::vector<int> recover_failed_frames(const SourceResult& source,
   std::vector<char> failed(n, 0);
   std::vector<double> costs;
   for (int k = 0; k < n; ++k) {
-    failed[k] = frames[k] && !frames[k]->ok() && frames[k]->mesh.num_vertices() > 0;
+    failed[k] = frames[k] && !frames[k]->ok() && frames[k]->mesh->num_vertices() > 0;
     if (finished(frames[k])) costs.push_back(cost(*frames[k]));
   }
   if (costs.empty()) return {};
@@ -113,7 +113,7 @@ std::vector<int> repair_temporal_consistency(
     cancel.throw_if_cancelled();
     const int f = usable[k], g = usable[neighbour_k];
     const double jump = jump_between(f, g);
-    const bool unsure = frames[f]->mesh.is_point_set() &&
+    const bool unsure = frames[f]->mesh->is_point_set() &&
                         frames[f]->symmetry_confidence < temporal.recheck_below_confidence;
     if (jump <= temporal.jump && !poor[k] && !unsure) return;
     auto tracked = track_frame(source, *frames[g], *frames[f], options, cancel);

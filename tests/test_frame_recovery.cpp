@@ -51,14 +51,14 @@ TEST(FrameRecovery, FailedFramesAreFoundFromTheirNeighbours) {
   frames[2] = as_failed(*found[2]);
   frames[3] = as_failed(*found[3]);
   auto unloaded = std::make_shared<FrameResult>(*as_failed(*found[5]));
-  unloaded->mesh = Mesh{};
+  unloaded->mesh = std::make_shared<const Mesh>();
   frames[5] = unloaded;
 
   const auto recovered = recover_failed_frames(*source, frames, options, cancel);
   EXPECT_EQ(recovered, (std::vector<int>{0, 2, 3}));
   for (int k : {0, 2, 3}) {
     ASSERT_TRUE(frames[k]->ok()) << frames[k]->error;
-    const Mesh& target = frames[k]->mesh;
+    const Mesh& target = *frames[k]->mesh;
     ASSERT_EQ(frames[k]->map.size(), static_cast<size_t>(target.num_vertices()));
     double error = 0;
     for (int i = 0; i < target.num_vertices(); ++i)

@@ -608,10 +608,11 @@ TEST(RigAssembly, AnOffPivotElbowMovesAndTheArticulatedFitReproducesTheFrames) {
         arm, axis_angle(12.0 * t, {0, 0, 1}) * axis_angle(20.0 * std::sin(t), {1, 0, 0}));
     auto f = std::make_shared<FrameResult>();
     f->index = t;
-    f->mesh = arm.mesh;
-    f->mesh.V = skin_vertices(truth, g);
-    f->aligned = f->mesh.V;
-    truth_positions.push_back(f->mesh.V);
+    Mesh posed = arm.mesh;
+    posed.V = skin_vertices(truth, g);
+    f->aligned = posed.V;
+    truth_positions.push_back(posed.V);
+    f->mesh = std::make_shared<const Mesh>(std::move(posed));
     // Transferred joints: where the true motion carries the extracted joints.
     f->joints.resize(3, 3);
     for (int j = 0; j < 3; ++j) {

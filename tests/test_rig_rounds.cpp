@@ -4,10 +4,13 @@
 // round must bring the rig closer to the true frames than the run without it.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "job.h"
 #include "test_support.h"
+#include "validation.h"
 
 namespace bsc {
 namespace {
@@ -82,6 +85,37 @@ TEST(RigRounds, ARoundThatFitsNoCloserIsUndoneAndEndsTheRounds) {
   EXPECT_DOUBLE_EQ(q["skinning_fit_rmse"].get<double>(), fits[kept]);
   EXPECT_EQ(q["skipped_frames"].get<int>(), 0);
   EXPECT_EQ(run.evaluation["inside_rate"].get<double>(), 1.0);
+}
+
+// A round's new results share each frame's mesh with the results they replace (the mesh is
+// read only), so keeping a round's frames for its undo costs no copies of the meshes.
+TEST(RigRounds, ARoundSharesEachFramesMeshWithItsEarlierResult) {
+  JobOptions options;
+  options.threads = 2;
+  const CancelToken cancel;
+  const fs::path dir = test::source_dir() / "assets" / "cesiumman" / "frames";
+  const auto source = prepare_source((dir / "frame_000.obj").string(), options, cancel);
+  ASSERT_TRUE(source && source->skeleton.size() > 0);
+  std::vector<std::shared_ptr<const FrameResult>> frames;
+  for (int k : {4, 8, 12, 16}) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%03d.obj", k);
+    const std::string file = (dir / name).string();
+    frames.push_back(process_frame(*source, k, file, load_mesh(file).mesh, options, cancel));
+    ASSERT_TRUE(frames.back()->ok()) << frames.back()->error;
+  }
+  const Rig rig = assemble_rig(*source, frames, options);
+  const auto round = register_frames_to_rig(*source, rig, frames, options, cancel);
+  ASSERT_EQ(round.size(), frames.size());
+  int replaced = 0;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    ASSERT_TRUE(round[k]->ok()) << round[k]->error;
+    if (round[k] == frames[k]) continue;  // kept as it was (its new map aligned worse)
+    ++replaced;
+    EXPECT_TRUE(round[k]->placed_by_rig);
+    EXPECT_EQ(round[k]->mesh.get(), frames[k]->mesh.get()) << "frame " << k << " copied its mesh";
+  }
+  EXPECT_GT(replaced, 0);
 }
 
 }  // namespace

@@ -86,7 +86,8 @@ TEST(ViewerWorker, PublishesEveryFrameWhileTheUiThreadTakesSnapshots) {
     EXPECT_TRUE(f->ok()) << f->error;
     EXPECT_EQ(f->index, i);
     EXPECT_EQ(f->file, frames[i]);
-    EXPECT_NEAR(radius_of(f->mesh), 1.0 + i, 1e-6) << "frame " << i << " holds another file's mesh";
+    EXPECT_NEAR(radius_of(*f->mesh), 1.0 + i, 1e-6)
+        << "frame " << i << " holds another file's mesh";
   }
   for (auto s : worker.frame_states()) EXPECT_EQ(s, FrameState::Ready);
 }

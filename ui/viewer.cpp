@@ -212,8 +212,8 @@ void Viewer::sync_frame() {
   if (!published || !published->ok() || published == shown_frame_) return;
   shown_frame_ = std::move(published);
   if (!target_mesh_) target_mesh_ = std::make_unique<engine::GpuMesh>();
-  target_mesh_->set_geometry(flat_positions(shown_frame_->mesh.V),
-                             flat_triangles(shown_frame_->mesh.F));
+  target_mesh_->set_geometry(flat_positions(shown_frame_->mesh->V),
+                             flat_triangles(shown_frame_->mesh->F));
   colors_dirty_ = true;
 }
 
@@ -456,8 +456,9 @@ void Viewer::render_scene(const glm::ivec2& viewport) {
     }
     if (l.target && shown_frame_)
       for (int v : shown_frame_->base_points)
-        if (v >= 0 && v < shown_frame_->mesh.num_vertices())
-          spheres.push_back({to_glm(shown_frame_->mesh.V.row(v).transpose()), r, kTargetBasePoint});
+        if (v >= 0 && v < shown_frame_->mesh->num_vertices())
+          spheres.push_back(
+              {to_glm(shown_frame_->mesh->V.row(v).transpose()), r, kTargetBasePoint});
   }
   if (!spheres.empty() || !cylinders.empty()) {
     renderer_->begin_overlay();

@@ -355,8 +355,8 @@ void Viewer::draw_stats_panel() {
     ImGui::Text("source: %d vertices, %d faces", source_->mesh.num_vertices(),
                 source_->mesh.num_faces());
   if (shown_frame_)
-    ImGui::Text("frame %d: %d vertices%s", shown_frame_->index, shown_frame_->mesh.num_vertices(),
-                shown_frame_->mesh.is_point_set() ? " (points)" : "");
+    ImGui::Text("frame %d: %d vertices%s", shown_frame_->index, shown_frame_->mesh->num_vertices(),
+                shown_frame_->mesh->is_point_set() ? " (points)" : "");
 
   // Per-frame quality (e.g. bone-length error) from FrameResult::quality.
   const auto frames = worker_.frames();
