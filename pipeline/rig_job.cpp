@@ -7,6 +7,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include <sys/resource.h>
+
 #include "atomic_file.h"
 #include "errors.h"
 #include "gltf_export.h"
@@ -27,6 +29,14 @@ nlohmann::ordered_json report_json(const SourceResult& source,
   r["generator"] = std::string("BSC Rig ") + BSC_VERSION;
   r["threads"] = resolve_thread_count(options.threads);
   r["wall_seconds"] = wall_seconds;
+  // The whole process up to the report (loading included; the glTF export after it adds a
+  // few MB): what bench/rig.sh reports beside the wall time, without an external timer.
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) {
+    auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+    r["process_cpu_seconds"] = seconds(usage.ru_utime) + seconds(usage.ru_stime);
+    r["process_peak_memory_mb"] = usage.ru_maxrss / 1024.0;  // Linux: kilobytes
+  }
   auto& s = r["source"];
   s["file"] = source.file;
   s["vertices"] = source.mesh.num_vertices();

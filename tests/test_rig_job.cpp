@@ -67,6 +67,10 @@ TEST(RigJob, BundledWalkGivesOneConsistentSkeletonAndARigThatReproducesIt) {
   const auto report = nlohmann::json::parse(test::read_text(out / "report.json"));
   EXPECT_EQ(report["quality"]["transfer_inside_rate"].get<double>(), 1.0);
   EXPECT_EQ(report["quality"]["skipped_frames"].get<int>(), 0);
+  // Cost figures for bench/rig.sh: the process's CPU time and peak memory so far. Loading
+  // the walk's 24 frames alone takes more than a megabyte.
+  EXPECT_GT(report["process_cpu_seconds"].get<double>(), 0.0);
+  EXPECT_GT(report["process_peak_memory_mb"].get<double>(), 1.0);
 
   const auto e = evaluate(out, frames);
   EXPECT_TRUE(e["same_joints_and_parents_in_every_frame"].get<bool>());
