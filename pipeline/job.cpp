@@ -131,7 +131,7 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   frame.global = bone_transforms(source.skeleton, source.mesh.V, fit_targets, source.bone_region,
                                  frame.joints);
   frame.timings_ms["transfer"] = elapsed_ms(t);
-  const Mesh& surface = frame.surface ? *frame.surface : *frame.mesh;
+  const Mesh& surface = frame.surface_or_mesh();
   if (surface.num_faces() > 0) {
     const Eigen::VectorXd winding = winding_numbers(surface.V, surface.F, frame.joints, 1);
     int inside = 0;
@@ -370,7 +370,7 @@ Rig assemble_rig(const SourceResult& source,
     const std::vector<int> parents = source.skeleton.parents();
     parallel_for(static_cast<int>(used.size()), options.threads, [&](int t) {
       const FrameResult& f = *used[t];
-      const Mesh& surface = f.surface ? *f.surface : *f.mesh;
+      const Mesh& surface = f.surface_or_mesh();
       // A point set's surface is an estimate from its rings: thin parts (a hand, a foot
       // of half the points) test "outside" more often than they are, and shortening bones
       // to them made the written bone lengths vary (crane as half its points: CV 3.1 %).

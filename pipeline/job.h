@@ -170,6 +170,8 @@ struct FrameResult {
   // A point-set target's surface: the points with the mesh reconstructed from their
   // one-rings (for closest-point fits and inside tests); null for a mesh target.
   std::shared_ptr<const Mesh> surface;
+  // What closest-point fits and inside tests measure against: `surface`, else the mesh.
+  const Mesh& surface_or_mesh() const { return surface ? *surface : *mesh; }
   std::string error;                   // set when this frame was skipped
   std::vector<int> map;                // source vertex -> target vertex
   Vertices aligned;                    // each source vertex's position on the target

@@ -377,7 +377,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
     std::vector<double> inside(written.size(), 0.0);
     parallel_for(static_cast<int>(written.size()), options.threads, [&](int w) {
       const FrameResult& frame = *frames[written_frame[w]];
-      const Mesh& mesh = frame.surface ? *frame.surface : *frame.mesh;
+      const Mesh& mesh = frame.surface_or_mesh();
       if (mesh.num_faces() == 0) return;
       const Eigen::VectorXd wn = winding_numbers(mesh.V, mesh.F, written[w], 1);
       for (Eigen::Index j = 0; j < wn.size(); ++j)

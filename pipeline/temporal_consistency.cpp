@@ -10,7 +10,7 @@ namespace bsc {
 
 double placement_jump(const FrameResult& a, const FrameResult& b) {
   const Eigen::Index n = std::min(a.aligned.rows(), b.aligned.rows());
-  const Mesh& surface = b.surface ? *b.surface : *b.mesh;  // a point set's ring mesh
+  const Mesh& surface = b.surface_or_mesh();  // a point set's ring mesh
   if (n == 0 || surface.num_faces() == 0) return 0.0;
   std::vector<double> d(n);
   for (Eigen::Index i = 0; i < n; ++i) d[i] = (a.aligned.row(i) - b.aligned.row(i)).norm();
