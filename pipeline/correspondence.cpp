@@ -1,7 +1,6 @@
 #include "correspondence.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,19 +17,10 @@
 #include "sampling.h"
 #include "sihks.h"
 #include "spectrum.h"
+#include "stopwatch.h"
 
 namespace bsc {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-void check(const CancelToken* cancel) {
-  if (cancel) cancel->throw_if_cancelled();
-}
 
 // The scalar whose local maxima are base points: the scale-invariant signature's
 // magnitude, which is largest where heat stays longest relative to the shape's own
@@ -184,7 +174,7 @@ void final_map(const Mesh& source, const DeformationGraph& graph, const Registra
     result.map = map_aligned_surfaces(source, registered.deformed, aligned_target, sqrt_area,
                                       options, stats);
     if (round == options.map_rounds) break;
-    check(cancel);
+    throw_if_cancelled(cancel);
     Vertices mapped(n, 3);
     for (int i = 0; i < n; ++i) mapped.row(i) = target_mesh.V.row(result.map[i]);
     registered =
@@ -231,37 +221,37 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
                              const CancelToken* cancel) {
   ShapeFeatures f;
   f.mesh = mesh;
-  auto t = Clock::now();
+  auto t = StageClock::now();
   auto ops = std::make_shared<MeshOperators>(mesh_operators(mesh.V, mesh.F));
   f.operators = ops;
   f.sqrt_area = std::sqrt(ops->area);
   f.timings_ms["operators"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
-  t = Clock::now();
+  t = StageClock::now();
   auto spectrum =
       std::make_shared<Spectrum>(laplace_spectrum(*ops, options.spectrum_size, options.spectrum));
   f.spectrum = spectrum;
   f.timings_ms["spectrum"] = ms_since(t);
-  check(cancel);
-  t = Clock::now();
+  throw_if_cancelled(cancel);
+  t = StageClock::now();
   f.sihks = scale_invariant_hks(*spectrum);
   f.base_summary = base_point_summary(f.sihks);
   f.timings_ms["sihks"] = ms_since(t);
 
-  t = Clock::now();
+  t = StageClock::now();
   f.fast_marching = std::make_shared<FastMarching>(mesh.V, mesh.F);
   f.heat = std::make_shared<HeatGeodesicSolver>(mesh.V, mesh.F, ops);
   f.timings_ms["geodesic setup"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
-  t = Clock::now();
+  t = StageClock::now();
   find_base_points(f, options);
   f.timings_ms["base points"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
   if (options.spectral_refinement) {
-    t = Clock::now();
+    t = StageClock::now();
     if (as_source) {
       f.samples = farthest_point_sampling(*f.fast_marching,
                                           std::min(options.source_samples, mesh.num_vertices()), -1)
@@ -278,12 +268,12 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
     f.timings_ms["samples"] = ms_since(t);
   }
   if (as_source) {
-    t = Clock::now();
+    t = StageClock::now();
     compute_base_pair_angles(f);
     f.timings_ms["base pair angles"] = ms_since(t);
   }
   if (as_source && options.register_surfaces) {
-    t = Clock::now();
+    t = StageClock::now();
     f.graph = std::make_shared<DeformationGraph>(
         deformation_graph(mesh, *f.fast_marching, options.registration.nodes));
     f.timings_ms["deformation graph"] = ms_since(t);
@@ -294,7 +284,7 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
 CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures& target,
                                 const CorrespondenceOptions& options, const CancelToken* cancel) {
   CorrespondenceResult result;
-  auto t = Clock::now();
+  auto t = StageClock::now();
   auto hypotheses = match_base_points(source.base, target.base, options.matching);
   if (hypotheses.empty()) throw std::runtime_error("no consistent base-point matching");
   if (static_cast<int>(hypotheses.size()) > options.hypotheses)
@@ -334,7 +324,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   result.timings_ms["match base points"] = ms_since(t);
 
   // Test each intrinsic hypothesis for orientation through its own quick map.
-  t = Clock::now();
+  t = StageClock::now();
   const auto rows = sample_rows(source.mesh.num_vertices(), 1500);
   BasePairAngles source_angles(source), target_angles(target);
   const int ns = source.mesh.num_vertices(), nt = target.mesh.num_vertices();
@@ -384,7 +374,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
                    c.test.residual);
     }
     candidates.push_back(std::move(c));
-    check(cancel);
+    throw_if_cancelled(cancel);
   }
   // The shortlist: hypotheses that fit the distances about as well as the best one. The
   // full mirror always makes it (it fits exactly as well); the orientation correlation
@@ -487,7 +477,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
   // a min-cost flow (the paper's map). When the registration follows, its prior need not
   // be bijective: the chosen hypothesis's nearest map does, and when that hypothesis was
   // tried, its trial's deformed source (already on the target, and smooth) is the prior.
-  t = Clock::now();
+  t = StageClock::now();
   const bool refine = options.register_surfaces && source.graph;
   const bool continue_trial =
       refine && chosen_trial && !options.flow_prior && !options.spectral_refinement;
@@ -502,12 +492,12 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     }
   }
   result.timings_ms["assignment"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
   // Refinement: deform the source onto the target from this map, then read the final
   // map off the aligned surfaces (positions and normals), again as a min-cost flow.
   if (refine) {
-    t = Clock::now();
+    t = StageClock::now();
     const int n = source.mesh.num_vertices();
     Vertices prior(n, 3);
     Eigen::VectorXd trust = Eigen::VectorXd::Ones(n);
@@ -518,7 +508,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     }
     if (options.spectral_refinement && !source.samples.empty() && !target.samples.empty()) {
       // ZoomOut on the samples; its map becomes the registration's prior (samples only).
-      const auto zt = Clock::now();
+      const auto zt = StageClock::now();
       Eigen::MatrixXd target_sample_points(target.samples.size(), 3);
       for (size_t j = 0; j < target.samples.size(); ++j)
         target_sample_points.row(j) = target.mesh.V.row(target.samples[j]);
@@ -536,7 +526,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
         trust[source.samples[i]] = static_cast<double>(n) / source.samples.size();
       }
       result.timings_ms["zoomout"] = ms_since(zt);
-      t = Clock::now();
+      t = StageClock::now();
     }
     // Continuing a trial starts from a placement already on the target: fewer steps.
     RegistrationOptions full = registration;
@@ -544,7 +534,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     auto reg = register_nonrigid(source.mesh, *source.graph, *registration_target, prior, trust,
                                  target.sqrt_area, full, cancel);
     result.timings_ms["registration"] = ms_since(t);
-    t = Clock::now();
+    t = StageClock::now();
     final_map(source.mesh, *source.graph, *registration_target, target.mesh, target.sqrt_area,
               std::move(reg), registration, options, result, &stats, cancel);
     result.timings_ms["final assignment"] = ms_since(t);
@@ -564,7 +554,7 @@ CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Me
     throw std::runtime_error("correspond_from_prior: the source has no deformation graph");
   CorrespondenceResult result;
   const double sqrt_area = std::sqrt(std::max(surface_area(target_mesh.V, target_mesh.F), 1e-300));
-  auto t = Clock::now();
+  auto t = StageClock::now();
   RegistrationOptions registration = options.registration;
   registration.iterations = options.tracking_iterations;
   const RegistrationTarget registration_target(target_mesh);
@@ -572,7 +562,7 @@ CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Me
       register_nonrigid(source.mesh, *source.graph, registration_target, prior,
                         Eigen::VectorXd::Ones(prior.rows()), sqrt_area, registration, cancel);
   result.timings_ms["registration"] = ms_since(t);
-  t = Clock::now();
+  t = StageClock::now();
   AssignmentStats stats;
   final_map(source.mesh, *source.graph, registration_target, target_mesh, sqrt_area, std::move(reg),
             options.registration, options, result, &stats, cancel);

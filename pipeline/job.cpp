@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 
 #include "bone_transforms.h"
@@ -11,17 +10,10 @@
 #include "joints_inside.h"
 #include "point_set_target.h"
 #include "source_skeleton.h"
+#include "stopwatch.h"
 #include "winding_number.h"
 
 namespace bsc {
-namespace {
-
-double elapsed_ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
-      .count();
-}
-
-}  // namespace
 
 std::shared_ptr<const SourceResult> prepare_source(const std::string& source_file,
                                                    const JobOptions& options,
@@ -29,14 +21,14 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
                                                    const ProgressCallback& progress) {
   auto source = std::make_shared<SourceResult>();
   source->file = source_file;
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = StageClock::now();
   if (progress) progress({"load source", 0, 1});
   LoadedMesh loaded = load_mesh(source_file, options.load);
   source->mesh = std::move(loaded.mesh);
   source->file_index = std::move(loaded.file_index);
   for (const auto& f : loaded.report.findings)
     if (f.severity != Severity::Info) source->notes.push_back(source_file + ": " + f.message);
-  source->timings_ms["load"] = elapsed_ms(start);
+  source->timings_ms["load"] = ms_since(start);
   if (progress) progress({"load source", 1, 1});
   cancel.throw_if_cancelled();
 
@@ -73,17 +65,17 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   cancel.throw_if_cancelled();
 
   // Skinning weights from the joint-to-surface map.
-  auto t = std::chrono::steady_clock::now();
+  auto t = StageClock::now();
   if (progress) progress({"skinning weights", 0, 1});
   source->bone_region = bone_regions(source->mesh.V, source->skeleton, source->vertex_joint);
   source->weights = skin_weights_by_diffusion(source->mesh.V, source->mesh.F, source->bone_region,
                                               source->skeleton.size(), options.skinning);
-  source->timings_ms["skinning weights"] = elapsed_ms(t);
+  source->timings_ms["skinning weights"] = ms_since(t);
   if (progress) progress({"skinning weights", 1, 1});
   cancel.throw_if_cancelled();
 
   // What correspondence needs of the source, computed once for every frame.
-  t = std::chrono::steady_clock::now();
+  t = StageClock::now();
   if (progress) progress({"source features", 0, 1});
   auto features = std::make_shared<ShapeFeatures>(
       shape_features(source->mesh, options.correspondence, true, &cancel));
@@ -92,7 +84,7 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   source->base_points = features->base.vertices;
   source->fields["sihks"] = features->base_summary.cast<float>();
   source->features = std::move(features);
-  source->timings_ms["source features"] = elapsed_ms(t);
+  source->timings_ms["source features"] = ms_since(t);
   if (progress) progress({"source features", 1, 1});
   return source;
 }
@@ -124,13 +116,13 @@ void finish_frame(const SourceResult& source, FrameResult& frame, Correspondence
   frame.quality["registration_residual"] = r.registration_residual;
   frame.quality["alignment_cost"] = r.alignment_cost;
 
-  auto t = std::chrono::steady_clock::now();
+  auto t = StageClock::now();
   frame.joints = transfer_joints(source.skeleton, source.mesh.V, source.joint_groups, frame.map,
                                  frame.mesh->V, options.transfer);
   const Vertices fit_targets = rig_fit_targets(frame, options);
   frame.global = bone_transforms(source.skeleton, source.mesh.V, fit_targets, source.bone_region,
                                  frame.joints);
-  frame.timings_ms["transfer"] = elapsed_ms(t);
+  frame.timings_ms["transfer"] = ms_since(t);
   const Mesh& surface = frame.surface_or_mesh();
   if (surface.num_faces() > 0) {
     const Eigen::VectorXd winding = winding_numbers(surface.V, surface.F, frame.joints, 1);
@@ -193,7 +185,7 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
     return frame;
   }
   try {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = StageClock::now();
     const ShapeFeatures features = target_features(*frame->mesh, options.correspondence, &cancel);
     for (const auto& [stage, ms] : features.timings_ms)
       frame->timings_ms["features: " + stage] = ms;
@@ -208,7 +200,7 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
         r.mirrored_intrinsic_best ? "intrinsic best rejected (mirror)" : "intrinsic best kept";
     cancel.throw_if_cancelled();
     finish_frame(source, *frame, std::move(r), options);
-    frame->timings_ms["total"] = elapsed_ms(start);
+    frame->timings_ms["total"] = ms_since(start);
   } catch (const Cancelled&) {
     throw;
   } catch (const std::exception& e) {
@@ -225,7 +217,7 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
   auto frame = new_frame(frame_in.index, frame_in.file, frame_in.mesh);
   frame->surface = frame_in.surface;
   try {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = StageClock::now();
     const bool point_set = frame->mesh->is_point_set();
     if (point_set && !frame->surface)
       frame->surface = std::make_shared<const Mesh>(point_set_surface(frame->mesh->V));
@@ -236,7 +228,7 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
     r.confidence = neighbour.symmetry_confidence;
     frame->symmetry = "from neighbouring frame " + std::to_string(neighbour.index);
     finish_frame(source, *frame, std::move(r), options);
-    frame->timings_ms["total"] = elapsed_ms(start);
+    frame->timings_ms["total"] = ms_since(start);
   } catch (const Cancelled&) {
     throw;
   } catch (const std::exception& e) {
@@ -298,10 +290,10 @@ Rig assemble_rig(const SourceResult& source,
                  const std::vector<std::shared_ptr<const FrameResult>>& frames,
                  const JobOptions& options, const CancelToken* cancel,
                  std::vector<double>* fit_history, std::map<std::string, double>* timings_ms) {
-  auto phase_start = std::chrono::steady_clock::now();
+  auto phase_start = StageClock::now();
   auto lap = [&](const char* stage) {
-    if (timings_ms) (*timings_ms)[stage] = elapsed_ms(phase_start);
-    phase_start = std::chrono::steady_clock::now();
+    if (timings_ms) (*timings_ms)[stage] = ms_since(phase_start);
+    phase_start = StageClock::now();
   };
   Rig rig;
   rig.source_file = source.file;
@@ -421,10 +413,10 @@ Rig rig_with_rounds(const SourceResult& source,
   if (!history.empty()) rounds.fit_rmse.push_back(history.back());
   for (int round = first_round; round <= options.rig_rounds; ++round) {
     const std::string prefix = "rig round " + std::to_string(round) + ": ";
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = StageClock::now();
     auto registered =
         register_frames_to_rig(source, rig, frames, options, cancel, progress, round == 1);
-    if (timings_ms) (*timings_ms)[prefix + "registration"] = elapsed_ms(start);
+    if (timings_ms) (*timings_ms)[prefix + "registration"] = ms_since(start);
     if (progress) progress({"rig", 0, 1});
     // From the second round on, the last rig was fitted to maps made as this round's are
     // (from a rig's placement), so the two fits compare: a round that fits worse is undone.

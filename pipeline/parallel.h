@@ -21,6 +21,11 @@ class CancelToken {
   std::atomic<bool> flag_{false};
 };
 
+// Stops long work when a caller asked (a null token never does).
+inline void throw_if_cancelled(const CancelToken* cancel) {
+  if (cancel) cancel->throw_if_cancelled();
+}
+
 // Number of worker threads to use for `requested` (0 = every core).
 int resolve_thread_count(int requested);
 

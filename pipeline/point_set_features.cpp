@@ -1,7 +1,6 @@
 #include "point_set_features.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -10,19 +9,9 @@
 #include "point_cloud_operators.h"
 #include "sihks.h"
 #include "spectrum.h"
+#include "stopwatch.h"
 
 namespace bsc {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-void check(const CancelToken* cancel) {
-  if (cancel) cancel->throw_if_cancelled();
-}
-
-}  // namespace
 
 PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptions& options,
                                     const PointCloudOptions& cloud_options,
@@ -30,15 +19,15 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
   PointSetFeatures out;
   ShapeFeatures& f = out.shape;
   f.point_set = true;
-  auto t = Clock::now();
+  auto t = StageClock::now();
   auto cloud = std::make_shared<PointCloud>(point_cloud(P, cloud_options));
   auto rings = std::make_shared<OneRings>(one_rings(*cloud));
   out.cloud = cloud;
   out.rings = rings;
   f.timings_ms["normals and rings"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
-  t = Clock::now();
+  t = StageClock::now();
   auto ops = std::make_shared<MeshOperators>(point_cloud_operators(*cloud, *rings));
   f.operators = ops;
   f.sqrt_area = std::sqrt(ops->area);
@@ -48,32 +37,32 @@ PointSetFeatures point_set_features(const Vertices& P, const CorrespondenceOptio
   out.gradient =
       std::make_shared<Eigen::SparseMatrix<double>>(point_cloud_gradient_operator(*cloud, *rings));
   f.timings_ms["operators"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
   // From here on as shape_features does for a mesh.
-  t = Clock::now();
+  t = StageClock::now();
   auto spectrum = std::make_shared<Spectrum>(
       laplace_spectrum(*ops, options.point_set_spectrum_size, options.spectrum));
   f.spectrum = spectrum;
   f.timings_ms["spectrum"] = ms_since(t);
-  check(cancel);
-  t = Clock::now();
+  throw_if_cancelled(cancel);
+  t = StageClock::now();
   f.sihks = scale_invariant_hks(*spectrum);
   f.base_summary = f.sihks.col(0);
   f.timings_ms["sihks"] = ms_since(t);
 
-  t = Clock::now();
+  t = StageClock::now();
   // Fast marching on the whole soup: the ring mesh has holes and may fall apart in pieces,
   // across which the base points' suppression would not reach.
   f.fast_marching = std::make_shared<FastMarching>(P, ops->faces);
   f.heat = std::make_shared<HeatGeodesicSolver>(P, ops->faces, ops);
   f.timings_ms["geodesic setup"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
-  t = Clock::now();
+  t = StageClock::now();
   find_base_points(f, options);
   f.timings_ms["base points"] = ms_since(t);
-  check(cancel);
+  throw_if_cancelled(cancel);
 
   if (options.spectral_refinement) {
     std::vector<int> all(P.rows());

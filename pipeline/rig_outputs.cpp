@@ -1,8 +1,7 @@
 #include "rig_outputs.h"
 
-#include <fstream>
-
 #include "errors.h"
+#include "json_file.h"
 #include "skeleton.h"
 
 namespace bsc {
@@ -39,14 +38,7 @@ nlohmann::json skeletons_json(const SourceResult& source,
 }
 
 SkeletonSequence read_skeletons_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "cannot open the file for reading");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string(), std::string("not valid JSON: ") + e.what());
-  }
+  const nlohmann::json j = read_json_file(path, "a skeletons.json file");
   SkeletonSequence s;
   auto read_rows = [&](const nlohmann::json& rows, size_t expected) {
     if (!rows.is_array() || rows.size() != expected) throw InputError(path.string(), "positions do not match the joints");

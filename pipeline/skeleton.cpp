@@ -1,12 +1,12 @@
 #include "skeleton.h"
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "atomic_file.h"
 #include "errors.h"
+#include "json_file.h"
 
 namespace bsc {
 
@@ -85,18 +85,7 @@ std::string validate_hierarchy(const std::vector<int>& parents) {
 }
 
 Skeleton read_skeleton(const std::filesystem::path& path, std::vector<int>* vertex_joint) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path.string(), "no such file");
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path.string(), "is a directory, not a skeleton file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "cannot open the file for reading");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string(), std::string("not valid JSON: ") + e.what());
-  }
+  const nlohmann::json j = read_json_file(path, "a skeleton file");
   auto fail = [&](const std::string& why) { throw InputError(path.string(), why); };
   if (!j.is_object() || !j.contains("joints") || !j["joints"].is_array())
     fail("expected an object with a \"joints\" array");

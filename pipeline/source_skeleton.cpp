@@ -1,25 +1,15 @@
 #include "source_skeleton.h"
 
-#include <chrono>
-
+#include "stopwatch.h"
 #include "vertex_groups.h"
 #include "winding_number.h"
 
 namespace bsc {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
-
-}  // namespace
-
 SourceSkeleton extract_source_skeleton(const Mesh& mesh, const SourceSkeletonOptions& options,
                                        const CancelToken* cancel, const SkeletonProgress& progress) {
   SourceSkeleton out;
   out.extracted = true;
-  auto t = Clock::now();
+  auto t = StageClock::now();
   const ContractionResult contraction = contract_mesh(
       mesh, options.contraction, cancel, [&](int done, int total) {
         if (progress) progress("contraction", done, total);
@@ -32,7 +22,7 @@ SourceSkeleton extract_source_skeleton(const Mesh& mesh, const SourceSkeletonOpt
   if (cancel) cancel->throw_if_cancelled();
 
   if (progress) progress("surgery", 0, 1);
-  t = Clock::now();
+  t = StageClock::now();
   out.curve = collapse_to_curve_skeleton(contraction.V, mesh.F, options.surgery, cancel);
   refine_embedding(out.curve, mesh.V, contraction.V, mesh.F);
   out.timings_ms["surgery"] = ms_since(t);
@@ -45,7 +35,7 @@ SourceSkeleton extract_source_skeleton(const Mesh& mesh, const SourceSkeletonOpt
   if (cancel) cancel->throw_if_cancelled();
 
   if (progress) progress("joints", 0, 1);
-  t = Clock::now();
+  t = StageClock::now();
   JointSkeletonResult joints = build_joint_skeleton(mesh, out.curve, options.joints);
   out.timings_ms["joints"] = ms_since(t);
   if (progress) progress("joints", 1, 1);
@@ -62,7 +52,7 @@ SourceSkeleton fit_given_skeleton(const Mesh& mesh, const Skeleton& given, const
   SourceSkeleton out;
   out.skeleton = given;
   if (cancel) cancel->throw_if_cancelled();
-  const auto t = Clock::now();
+  const auto t = StageClock::now();
   const auto coords = nearest_visible_bones(mesh, given, options.threads);
   VertexGroupOptions group_options = options.joints.groups;
   group_options.end_caps = false;

@@ -2,25 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 
 #include "test_support.h"
 
 namespace bsc {
 namespace {
 
-std::vector<std::vector<std::string>> read_rows(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::vector<std::string> row;
-    for (std::string f; fields >> f;) row.push_back(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using test::read_rows;
 
 // A torus written as OBJ, optionally with one unreferenced vertex in front (file vertex 0),
 // which the loader drops: every output must still have one line per file vertex.

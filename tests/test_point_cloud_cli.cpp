@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 
 #include "mesh_io.h"
 #include "one_rings.h"
@@ -13,18 +12,7 @@
 namespace bsc {
 namespace {
 
-std::vector<std::vector<std::string>> read_rows(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::vector<std::string> row;
-    for (std::string f; fields >> f;) row.push_back(f);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using test::read_rows;
 
 std::filesystem::path write_xyz(const test::TempDir& dir, const Vertices& P) {
   const auto path = dir / "points.xyz";

@@ -5,15 +5,10 @@
 
 #include "errors.h"
 #include "point_set_target.h"
+#include "stopwatch.h"
 
 namespace bsc::viewer {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 bool same_load_options(const LoadOptions& a, const LoadOptions& b) {
   return a.repair == b.repair && a.allow_point_set == b.allow_point_set &&
@@ -174,7 +169,7 @@ void PipelineWorker::run(const RunRequest& request, uint64_t generation,
   };
 
   // Source: reused when nothing it depends on changed.
-  const auto source_start = Clock::now();
+  const auto source_start = StageClock::now();
   std::shared_ptr<const SourceResult> source;
   const bool reuse =
       prepared_ && prepared_from_ && !source_options_differ(*prepared_from_, request);
@@ -229,7 +224,7 @@ void PipelineWorker::run(const RunRequest& request, uint64_t generation,
   std::vector<int> order(count);
   const int first = count > 0 ? std::clamp(request.first_frame, 0, count - 1) : 0;
   for (int k = 0; k < count; ++k) order[k] = (first + k) % count;
-  const auto frames_start = Clock::now();
+  const auto frames_start = StageClock::now();
   try {
     parallel_for(count, threads, [&](int k) {
       if (cancel.cancelled()) return;

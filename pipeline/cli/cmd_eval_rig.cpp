@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -15,6 +14,7 @@
 #include "commands.h"
 #include "errors.h"
 #include "gltf_import.h"
+#include "json_file.h"
 #include "metrics.h"
 #include "rig_outputs.h"
 #include "sequence.h"
@@ -30,11 +30,9 @@ struct TruthJoints {
 };
 
 TruthJoints read_truth_joints(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "cannot open the file for reading");
+  const nlohmann::json j = read_json_file(path, "a ground-truth joints file");
   TruthJoints t;
   try {
-    const auto j = nlohmann::json::parse(in);
     t.names = j.at("joint_names").get<std::vector<std::string>>();
     for (const auto& f : j.at("frames")) {
       const auto& rows = f.at("joints");

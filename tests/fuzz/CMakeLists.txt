@@ -12,7 +12,7 @@ add_library(bsc_fuzz_readers STATIC
   ${P}/gltf_bones.cpp ${P}/gltf_import.cpp ${P}/rig.cpp ${P}/mesh.cpp ${P}/topology.cpp ${P}/atomic_file.cpp
   ${P}/off_reader.cpp
   ${P}/rig_outputs.cpp ${P}/skeleton.cpp ${P}/validation.cpp ${P}/mesh_io.cpp ${P}/mesh_headers.cpp
-  ${P}/obj_reader.cpp ${P}/skinning.cpp)
+  ${P}/obj_reader.cpp ${P}/json_file.cpp ${P}/skinning.cpp)
 # Two translation units of about equal cost, one per core (the glTF files in the first, the
 # JSON and mesh readers in the second): each header's templates (json, tinygltf, Eigen) are
 # generated once per unit instead of once per file (the fuzz build 111 -> 73 s on two cores).

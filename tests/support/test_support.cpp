@@ -239,4 +239,17 @@ std::string read_text(const std::filesystem::path& path) {
   return ss.str();
 }
 
+std::vector<std::vector<std::string>> read_rows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::vector<std::string> row;
+    for (std::string f; fields >> f;) row.push_back(f);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 }  // namespace bsc::test

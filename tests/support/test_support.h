@@ -57,5 +57,7 @@ std::string shell_quote(const std::string& s);  // one word for sh, whatever s h
 
 void write_text(const std::filesystem::path& path, const std::string& text);
 std::string read_text(const std::filesystem::path& path);
+// The whitespace-separated fields of each line of a text file (one row per line).
+std::vector<std::vector<std::string>> read_rows(const std::filesystem::path& path);
 
 }  // namespace bsc::test
