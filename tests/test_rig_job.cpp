@@ -10,6 +10,7 @@
 #include "gltf_import.h"
 #include "mesh_io.h"
 #include "test_support.h"
+#include "validation.h"
 
 namespace bsc {
 namespace {
