@@ -433,31 +433,68 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     Eigen::VectorXd trust = Eigen::VectorXd::Zero(n);
     for (int i : active) trust[i] = 1;
     const double trial_epsilon = target.point_set ? 0.0 : options.trial_map_epsilon;
-    for (size_t k = 0; k < shortlist.size(); ++k) {
+    const size_t K = shortlist.size();
+    std::vector<Vertices> priors(K);
+    for (size_t k = 0; k < K; ++k) {
       const Candidate& h = candidates[shortlist[k]];
       if (!h.side->embedding_tree) h.side->embedding_tree.emplace(target_embedding(h));
       const Eigen::MatrixXd Es = source_embedding(h);
-      Vertices prior = Vertices::Zero(n, 3);
+      priors[k] = Vertices::Zero(n, 3);
       Eigen::VectorXd query(Es.cols());
       for (int i : active) {
         query = Es.row(i).transpose();
-        prior.row(i) =
+        priors[k].row(i) =
             target.mesh.V.row(h.side->embedding_tree->nearest(query.data(), trial_epsilon));
       }
-      trials[k] = register_nonrigid(source.mesh, *source.graph, *registration_target, prior, trust,
-                                    target.sqrt_area, quick, cancel);
-      cost[k] = trials[k].alignment_cost();
+    }
+    auto trial = [&](size_t k, const RegistrationOptions& steps) {
+      return register_nonrigid(source.mesh, *source.graph, *registration_target, priors[k], trust,
+                               target.sqrt_area, steps, cancel);
+    };
+    // Screening (mesh targets): a few steps tell the clear losers already.
+    std::vector<double> screen_cost(K, 0.0);
+    std::vector<char> tried(K, 1);
+    const bool screen = !target.point_set && options.hypothesis_screen_iterations > 0 &&
+                        options.hypothesis_screen_iterations < quick.iterations;
+    if (screen) {
+      RegistrationOptions first = quick;
+      first.iterations = options.hypothesis_screen_iterations;
+      for (size_t k = 0; k < K; ++k) screen_cost[k] = trial(k, first).alignment_cost();
+      const size_t lead =
+          std::min_element(screen_cost.begin(), screen_cost.end()) - screen_cost.begin();
+      for (size_t k = 0; k < K; ++k)
+        tried[k] =
+            k == lead || screen_cost[k] <= options.hypothesis_screen_ratio * screen_cost[lead];
+    }
+    const double none = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < K; ++k) {
+      cost[k] = none;
+      if (tried[k]) {
+        trials[k] = trial(k, quick);
+        cost[k] = trials[k].alignment_cost();
+      }
       if (std::getenv("BSC_DEBUG_HYPOTHESES"))
-        std::fprintf(stderr, "  shortlisted %d: alignment %.5f\n", shortlist[k], cost[k]);
+        std::fprintf(stderr, "  shortlisted %d: screened %.5f alignment %.5f\n", shortlist[k],
+                     screen_cost[k], cost[k]);
     }
     const size_t best = std::min_element(cost.begin(), cost.end()) - cost.begin();
     chosen = shortlist[best];
     chosen_trial = std::move(trials[best]);
     chosen_cost = cost[best];
-    rival_cost = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < cost.size(); ++k)
+    // The margin over the nearest rival, at the step count both ran: the whole trial when
+    // a rival passed the screening, else the screening's.
+    rival_cost = none;
+    for (size_t k = 0; k < K; ++k)
       if (k != best) rival_cost = std::min(rival_cost, cost[k]);
-    result.confidence = rival_cost > 0 ? std::clamp(1.0 - chosen_cost / rival_cost, 0.0, 1.0) : 0.0;
+    double margin_best = chosen_cost;
+    if (!std::isfinite(rival_cost) && screen && K > 1) {
+      margin_best = screen_cost[best];
+      for (size_t k = 0; k < K; ++k)
+        if (k != best) rival_cost = std::min(rival_cost, screen_cost[k]);
+    }
+    result.confidence = rival_cost > 0 && std::isfinite(rival_cost)
+                            ? std::clamp(1.0 - margin_best / rival_cost, 0.0, 1.0)
+                            : 0.0;
   } else {
     // No registration to try them with: the orientation correlation decides.
     for (int i : shortlist)

@@ -60,6 +60,14 @@ struct CorrespondenceOptions {
   // The same against a point-set target, whose registration converges more slowly: on half
   // the crane's points, 15-20 steps chose the mirror in a near tie that 25-30 resolve.
   int point_set_hypothesis_iterations = 30;
+  // Against a mesh target, every shortlisted hypothesis first runs this many steps; only
+  // those within `hypothesis_screen_ratio` of the best alignment so far then run the whole
+  // trial (from the start, so the chosen trial is the one an unscreened run makes; 0 or a
+  // count not below hypothesis_iterations: no screening). Measured on 34 crane frames (every
+  // fifth): after 3, 5 and 8 steps the best hypothesis was already the one the 15 steps
+  // choose in every frame, the nearest rival at least 1.19 / 1.12 / 1.12 times worse.
+  int hypothesis_screen_iterations = 5;
+  double hypothesis_screen_ratio = 1.1;
   // Start the registration from a min-cost-flow map of the embedding instead of the
   // chosen hypothesis's nearest map (measured on 11 crane frames: mean error 0.0183 vs
   // 0.0185 without it, for 0.2 s more per frame).

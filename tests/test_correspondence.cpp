@@ -104,6 +104,32 @@ TEST(Correspondence, AMirrorImageDoesNotGetTheSwappedMap) {
   EXPECT_TRUE(against_swapped.failed);
 }
 
+// Screening the shortlisted hypotheses by a few registration steps only saves time: the
+// choice and the map are those of the unscreened trials (a mirror image included, where the
+// choice is between a hypothesis and its mirror).
+TEST(Correspondence, ScreenedHypothesesGiveTheUnscreenedChoiceAndMap) {
+  const CorrespondenceOptions screened;
+  ASSERT_GT(screened.hypothesis_screen_iterations, 0);
+  ASSERT_LT(screened.hypothesis_screen_iterations, screened.hypothesis_iterations);
+  CorrespondenceOptions unscreened = screened;
+  unscreened.hypothesis_screen_iterations = 0;
+  const ShapeFeatures s = shape_features(bundled_frame(0), screened, true);
+  Mesh mirror = bundled_frame(12);
+  mirror.V.col(0) *= -1.0;
+  mirror.F.col(1).swap(mirror.F.col(2));
+  int contested = 0;
+  for (const Mesh& target : {bundled_frame(7), bundled_frame(19), mirror}) {
+    const ShapeFeatures t = shape_features(target, screened, false);
+    const CorrespondenceResult a = correspond(s, t, screened), b = correspond(s, t, unscreened);
+    EXPECT_EQ(a.base_pairs, b.base_pairs);
+    EXPECT_EQ(a.map, b.map);
+    EXPECT_GE(a.confidence, 0.0);
+    EXPECT_LE(a.confidence, 1.0);
+    contested += b.hypotheses_tried > 1;
+  }
+  EXPECT_GT(contested, 0) << "no pair had rival hypotheses: the screening was not exercised";
+}
+
 TEST(Correspondence, AnotherPoseOfTheBundledWalk) {
   const Mesh source = bundled_frame(0), target = bundled_frame(17);
   const auto r = run(source, target);
