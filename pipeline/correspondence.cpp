@@ -487,14 +487,12 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     for (size_t k = 0; k < K; ++k)
       if (k != best) rival_cost = std::min(rival_cost, cost[k]);
     double margin_best = chosen_cost;
-    if (!std::isfinite(rival_cost) && screen && K > 1) {
+    if (!std::isfinite(rival_cost)) {  // every rival was screened out
       margin_best = screen_cost[best];
       for (size_t k = 0; k < K; ++k)
         if (k != best) rival_cost = std::min(rival_cost, screen_cost[k]);
     }
-    result.confidence = rival_cost > 0 && std::isfinite(rival_cost)
-                            ? std::clamp(1.0 - margin_best / rival_cost, 0.0, 1.0)
-                            : 0.0;
+    result.confidence = rival_cost > 0 ? std::clamp(1.0 - margin_best / rival_cost, 0.0, 1.0) : 0.0;
   } else {
     // No registration to try them with: the orientation correlation decides.
     for (int i : shortlist)

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -15,6 +14,7 @@
 #include "metrics.h"
 #include "point_set_target.h"
 #include "rig_outputs.h"
+#include "stopwatch.h"
 #include "temporal_consistency.h"
 #include "winding_number.h"
 
@@ -101,11 +101,10 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
                             std::vector<std::shared_ptr<const FrameResult>>& frames,
                             const CancelToken& cancel, const ProgressCallback& progress,
                             std::atomic<int>& done, std::map<std::string, double>& timings_ms) {
-  auto phase_start = std::chrono::steady_clock::now();
+  auto phase_start = StageClock::now();
   auto lap = [&](const char* phase) {
-    const auto now = std::chrono::steady_clock::now();
-    timings_ms[phase] = std::chrono::duration<double, std::milli>(now - phase_start).count();
-    phase_start = now;
+    timings_ms[phase] = ms_since(phase_start);
+    phase_start = StageClock::now();
   };
   const int stride = options.keyframe_stride;
   std::vector<int> keys;
@@ -237,7 +236,7 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
 
 RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
                           const CancelToken& cancel, const ProgressCallback& progress) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = StageClock::now();
   ensure_output_directory(input.out_dir);
   RigJobSummary summary;
   summary.frames_total = static_cast<int>(input.frames.size());
@@ -247,9 +246,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   std::map<std::string, double> job_timings;
   auto phase_start = start;
   auto lap = [&](const char* phase) {
-    const auto now = std::chrono::steady_clock::now();
-    job_timings[phase] = std::chrono::duration<double, std::milli>(now - phase_start).count();
-    phase_start = now;
+    job_timings[phase] = ms_since(phase_start);
+    phase_start = StageClock::now();
   };
   lap("source");
 
@@ -343,9 +341,8 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   RigRoundsSummary rounds;
   Rig rig = rig_with_rounds(*source, frames, options, cancel, progress, &fit_history, &job_timings,
                             &rounds);
-  phase_start = std::chrono::steady_clock::now();
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  phase_start = StageClock::now();
+  const double wall = 1e-3 * ms_since(start);
   std::vector<Vertices> rig_joints(frames.size());
   const bool write_rig_joints =
       options.joint_output == JobOptions::JointOutput::Rig && options.refine_rig;
@@ -413,8 +410,7 @@ RigJobSummary run_rig_job(const RigJobInput& input, const JobOptions& options,
   const auto rig_path = input.out_dir / "rig.glb";
   export_rig_gltf(rig, rig_path, {});
   summary.written.push_back(rig_path.string());
-  summary.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.wall_seconds = 1e-3 * ms_since(start);
   return summary;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "errors.h"
+#include "stopwatch.h"
 #include "viewer.h"
 
 namespace bsc::viewer {
@@ -68,9 +69,6 @@ std::optional<std::string> ScriptRunner::take_screenshot_request() {
 }
 
 ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
-  auto elapsed_ms = [](Clock::time_point since) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-  };
   if (frames_left_ > 0) {
     --frames_left_;
     return Step::Continue;
@@ -101,7 +99,7 @@ ScriptRunner::Step ScriptRunner::step(Viewer& viewer) {
       waiting_ = false;
       if (c.name == "wait-idle")
         std::cout << "script: idle (" << to_string(status.state) << ") after "
-                  << elapsed_ms(wait_start_) << " ms, " << elapsed_ms(cancel_time_)
+                  << ms_since(wait_start_) << " ms, " << ms_since(cancel_time_)
                   << " ms after the last cancel" << std::endl;
       else
         std::cout << "script: " << status.frames_ready << " frames ready" << std::endl;
