@@ -592,6 +592,7 @@ CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Me
   auto t = StageClock::now();
   RegistrationOptions registration = options.registration;
   registration.iterations = options.tracking_iterations;
+  registration.smoothness = options.prior_smoothness;
   const RegistrationTarget registration_target(target_mesh);
   auto reg =
       register_nonrigid(source.mesh, *source.graph, registration_target, prior,
@@ -600,7 +601,7 @@ CorrespondenceResult correspond_from_prior(const ShapeFeatures& source, const Me
   t = StageClock::now();
   AssignmentStats stats;
   final_map(source.mesh, *source.graph, registration_target, target_mesh, sqrt_area, std::move(reg),
-            options.registration, options, result, &stats, cancel);
+            registration, options, result, &stats, cancel);
   result.embedding_residual = stats.mean_cost;
   result.timings_ms["final assignment"] = ms_since(t);
   return result;

@@ -92,6 +92,15 @@ struct CorrespondenceOptions {
   // and the chosen hypothesis's trial, continued on every vertex before the final map.
   int tracking_iterations = 10;
   int trial_continuation_iterations = 5;
+  // The neighbour ties (RegistrationOptions::smoothness) of a registration from a known
+  // placement (correspond_from_prior: a rig round, a neighbouring frame), its map rounds
+  // included. The placement already carries the pose, so the ties need only keep the
+  // nodes together, and strong ones hold back the local corrections the map rounds make.
+  // `bsc rig` skinning RMSE with 0.3 (the registration's own) / 0.1 / 0.03 / 0.01: crane
+  // 175 frames 1.209 / 1.137 / 1.122 / 1.119 %; CesiumMan, mean over 6 first-pass graphs
+  // of 150-175 nodes: given skeleton 0.432 / 0.413 / 0.406 / 0.408 %, extracted 1.000 /
+  // 0.979 / 0.977 / 0.981 %.
+  double prior_smoothness = 0.03;
   // The final map is a min-cost flow off the aligned surfaces, which shares the target's
   // vertices out evenly and so undoes much of the registration's sliding. The source is
   // then registered again towards that map (`map_round_iterations` steps) and the map read

@@ -187,6 +187,36 @@ TEST(Correspondence, MappingStraightFromATruePlacementKeepsIt) {
   }
 }
 
+// The crane's most bent poses: even from the true placement, a registration whose
+// neighbour ties are as strong as a first pass's (RegistrationOptions::smoothness) cannot
+// follow the bend at the hips and knees with its nodes, and its map slides off the truth.
+// The registration from a known placement ties them loosely
+// (CorrespondenceOptions::prior_smoothness) and keeps closer to it.
+TEST(Correspondence, LooseTiesKeepAMapFromABentTruePlacementCloser) {
+  BSC_REQUIRE_SHARED(source_path, "vlasic-crane/mesh_0000.obj");
+  const Mesh source = load_mesh(source_path).mesh;
+  CorrespondenceOptions loose;
+  loose.tracking_iterations = 0;  // as a rig round maps a frame
+  CorrespondenceOptions tight = loose;
+  tight.prior_smoothness = tight.registration.smoothness;
+  ASSERT_LT(loose.prior_smoothness, 0.5 * tight.prior_smoothness);
+  const ShapeFeatures s = shape_features(source, loose, true);
+  for (const char* frame : {"vlasic-crane/mesh_0048.obj", "vlasic-crane/mesh_0097.obj"}) {
+    BSC_REQUIRE_SHARED(target_path, frame);
+    const Mesh target = load_mesh(target_path).mesh;
+    ASSERT_EQ(target.num_vertices(), source.num_vertices());
+    const auto truth = identity(target.num_vertices());
+    const MapError with_loose =
+        error_of(target, correspond_from_prior(s, target, target.V, loose).map, truth);
+    const MapError with_tight =
+        error_of(target, correspond_from_prior(s, target, target.V, tight).map, truth);
+    std::cout << "[ info ] " << frame << ": mean error " << with_loose.mean << " with ties "
+              << loose.prior_smoothness << ", " << with_tight.mean << " with "
+              << tight.prior_smoothness << "\n";
+    EXPECT_LT(with_loose.mean, 0.9 * with_tight.mean) << frame;
+  }
+}
+
 // A source's stored base-pair angles (built once for a sequence) are the ones a frame
 // would compute itself: the same map with the table as without it.
 TEST(Correspondence, StoredBasePairAnglesGiveTheSameMap) {
