@@ -111,15 +111,18 @@ class Builder {
   }
 
   // The strongest bend of the path within arclengths [lo, hi] (bend measured at scale h)
-  // if it exceeds the tolerance, else `fallback`; everything clamped to the path.
-  double pick(const GraphPath& p, double lo, double hi, double fallback, double h) const {
+  // if it exceeds the tolerance, else `fallback`; everything clamped to the path. Chords
+  // reach no nearer the path's start than `chord_floor`.
+  double pick(const GraphPath& p, double lo, double hi, double fallback, double h,
+              double chord_floor = 0.0) const {
     const double L = p.line.length();
     lo = std::clamp(lo, 0.0, L);
     hi = std::clamp(hi, lo, L);
     const double tol = tolerance(p.median_radius());
     // The path's first segment joins the trunk junction, which may have been moved to the
     // trunk's centre (human_layout.h): its corner is no joint, so chords stop short of it.
-    const double floor = p.line.arclength.size() > 1 ? p.line.arclength[1] : 0.0;
+    const double floor =
+        std::max(chord_floor, p.line.arclength.size() > 1 ? p.line.arclength[1] : 0.0);
     double best = tol, best_s = std::clamp(fallback, lo, hi);
     for (size_t k = 0; k < p.line.points.size(); ++k) {
       const double s = p.line.arclength[k];
@@ -174,7 +177,14 @@ class Builder {
     const double h = 0.1 * H;  // the scale a bend is measured at: above the zigzags of baggy trousers
     const double gap = 0.03 * L;
     double ankle = pick(p, L - 0.15 * H, L - 0.03 * H, L - 0.08 * H, h);
-    double knee = pick(p, ankle - 0.30 * H, ankle - 0.16 * H, ankle - 0.224 * H, h);
+    // The knee's chords stop 0.03 H above its window: where the leg path starts above the
+    // hips (CesiumMan), a chord reaching up to the hip's corner made the corner's bend the
+    // knee's (its knee 15 cm up the thigh, skinning RMSE 0.957 % against 0.775 %). Reaching
+    // 0.06 H above still does so. On 17 other crane poses, against the knees the crane's
+    // rig puts there: stopping at the window itself moved two knees off them; 0.03 H moves
+    // one, onto them (frame 155), frame 0 is unchanged.
+    double knee =
+        pick(p, ankle - 0.30 * H, ankle - 0.16 * H, ankle - 0.224 * H, h, ankle - 0.33 * H);
     ankle = std::clamp(ankle, 2 * gap, L - gap);
     knee = std::clamp(knee, gap, ankle - gap);
     const double at = knee - 0.223 * H;

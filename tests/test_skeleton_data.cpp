@@ -150,6 +150,27 @@ TEST(CesiumManSkeleton, FrameZeroIsAPersonMatchingTheTrueSides) {
   }
 }
 
+// CesiumMan's leg paths start above its hips, so each path's first corner is a hip. The
+// knee is the bend below it: within 6 cm of the true knee (4 % of the height; 15 cm up the
+// thigh when the knee's chords reached the hip's corner), and the hips within 10 cm.
+TEST(CesiumManSkeleton, KneesAndHipsLieNearTheTrueOnes) {
+  BSC_REQUIRE_SHARED(file, "cesiumman/frames/frame_000.obj");
+  BSC_REQUIRE_SHARED(truth_file, "cesiumman/source_skeleton.json");
+  const Extracted e = extract(file);
+  const Skeleton truth = read_skeleton(truth_file);
+  const Skeleton& s = e.skeleton.skeleton;
+  const std::map<std::string, std::pair<std::string, double>> truth_of = {
+      {"knee_l", {"leg_joint_L_2", 0.06}},
+      {"knee_r", {"leg_joint_R_2", 0.06}},
+      {"hip_l", {"leg_joint_L_1", 0.10}},
+      {"hip_r", {"leg_joint_R_1", 0.10}}};
+  for (const auto& [ours, theirs] : truth_of) {
+    ASSERT_GE(joint(s, ours), 0) << ours;
+    const Eigen::Vector3d t = truth.joints[joint(truth, theirs.first)].position;
+    EXPECT_LT((s.joints[joint(s, ours)].position - t).norm(), theirs.second) << ours;
+  }
+}
+
 TEST(CesiumManSkeleton, GivenSkeletonKeepsItsJointsAndGetsGroups) {
   BSC_REQUIRE_SHARED(file, "cesiumman/frames/frame_000.obj");
   BSC_REQUIRE_SHARED(truth_file, "cesiumman/source_skeleton.json");
