@@ -111,10 +111,10 @@ class Builder {
   }
 
   // The strongest bend of the path within arclengths [lo, hi] (bend measured at scale h)
-  // if it exceeds the tolerance, else `fallback`; everything clamped to the path. Chords
-  // reach no nearer the path's start than `chord_floor`.
+  // if it exceeds the tolerance (then *bent is set), else `fallback`; everything clamped
+  // to the path. Chords reach no nearer the path's start than `chord_floor`.
   double pick(const GraphPath& p, double lo, double hi, double fallback, double h,
-              double chord_floor = 0.0) const {
+              double chord_floor = 0.0, bool* bent = nullptr) const {
     const double L = p.line.length();
     lo = std::clamp(lo, 0.0, L);
     hi = std::clamp(hi, lo, L);
@@ -132,6 +132,7 @@ class Builder {
                                               p.line.at(std::min(s + scale, L)));
       if (b > best) best = b, best_s = s;
     }
+    if (bent) *bent = best > tol;
     return best_s;
   }
 
@@ -151,7 +152,18 @@ class Builder {
   void place_arm(const GraphPath& p, const std::string& side) {
     const double L = p.line.length();
     const double h = 0.1 * L;
-    double s0 = pick(p, 0.1 * L, 0.35 * L, 0.25 * L, h);
+    bool shoulder_bent = false;
+    double s0 = pick(p, 0.1 * L, 0.35 * L, 0.25 * L, h, 0.0, &shoulder_bent);
+    // Where no bend marks the shoulder, the path's first node does when it lies in the
+    // shoulder's window: the curve skeleton's arm leaves the spine there (the first segment
+    // only runs from the trunk's centre to it). CesiumMan, whose shoulders sit close to the
+    // spine: shoulders 5.1 / 4.4 cm from the true ones against 9.9 / 11.3 cm at 0.25 L
+    // (elbows 7.2 / 2.1 against 10.5 / 11.4 cm), skinning RMSE 0.775 -> 0.699 %; crane:
+    // shoulders 1.3-1.6 cm further out, 1.1225 -> 1.1189 %.
+    if (!shoulder_bent && p.line.arclength.size() > 2) {
+      const double branch = p.line.arclength[1];
+      if (branch >= 0.1 * L && branch <= 0.35 * L) s0 = branch;
+    }
     double s2 = pick(p, 0.8 * L, 0.96 * L, 0.885 * L, h);
     // The elbow's window follows the outer two: 59% of the way, +-20%.
     double s1 = pick(p, s0 + 0.39 * (s2 - s0), s0 + 0.79 * (s2 - s0), s0 + 0.59 * (s2 - s0), h);
