@@ -258,8 +258,32 @@ class Builder {
     }
     const GraphPath neck = path(h.chest, h.head);
     cover(neck);
+    placed_.push_back(on_graph(neck, place_neck(neck), "neck"));
+  }
+
+  // The neck on the path from the chest to the head's end: its narrowest node (outside the
+  // path's last 35 %, the head) when that is clearly narrower than the head (< 0.6 of the
+  // head's median node radius), else the strongest bend in 25-65 % of the way, else 45 %.
+  // CesiumMan's neck is a narrow node below a large head (radius 0.05 against 0.14 m): the
+  // neck 5.5 cm from the true one against 17.7 cm inside the head, skinning RMSE 0.699 ->
+  // 0.659 %. No narrow node on the crane's paths (head 0.085 m, the node below it 0.19 m):
+  // its necks stay where they were, in frame 0 and 17 other poses.
+  double place_neck(const GraphPath& neck) const {
     const double N = neck.line.length();
-    placed_.push_back(on_graph(neck, pick(neck, 0.25 * N, 0.65 * N, 0.45 * N, 0.1 * N), "neck"));
+    std::vector<double> head_radii{neck.radius.back()};
+    int narrowest = -1;
+    for (size_t k = 1; k + 1 < neck.nodes.size(); ++k) {
+      const double s = neck.line.arclength[k];
+      if (s > 0.65 * N)
+        head_radii.push_back(neck.radius[k]);
+      else if (s >= 0.15 * N && (narrowest < 0 || neck.radius[k] < neck.radius[narrowest]))
+        narrowest = static_cast<int>(k);
+    }
+    std::nth_element(head_radii.begin(), head_radii.begin() + head_radii.size() / 2,
+                     head_radii.end());
+    if (narrowest >= 0 && neck.radius[narrowest] < 0.6 * head_radii[head_radii.size() / 2])
+      return neck.line.arclength[narrowest];
+    return pick(neck, 0.25 * N, 0.65 * N, 0.45 * N, 0.1 * N);
   }
 
   // Douglas-Peucker on every chain no template covered.

@@ -154,8 +154,10 @@ TEST(CesiumManSkeleton, FrameZeroIsAPersonMatchingTheTrueSides) {
 // knee is the bend below it: within 6 cm of the true knee (4 % of the height; 15 cm up the
 // thigh when the knee's chords reached the hip's corner), and the hips within 10 cm. Its
 // shoulders sit close to the spine, where each arm's path leaves it: within 7 cm (10-11 cm
-// when they were placed a quarter of the arm path out).
-TEST(CesiumManSkeleton, KneesHipsAndShouldersLieNearTheTrueOnes) {
+// when they were placed a quarter of the arm path out). Its neck is narrow below a large
+// head: within 8 cm of the true upper neck joint (18 cm, inside the head, at 45 % of the
+// way from the chest to the head's end).
+TEST(CesiumManSkeleton, KneesHipsShouldersAndNeckLieNearTheTrueOnes) {
   BSC_REQUIRE_SHARED(file, "cesiumman/frames/frame_000.obj");
   BSC_REQUIRE_SHARED(truth_file, "cesiumman/source_skeleton.json");
   const Extracted e = extract(file);
@@ -167,7 +169,8 @@ TEST(CesiumManSkeleton, KneesHipsAndShouldersLieNearTheTrueOnes) {
       {"hip_l", {"leg_joint_L_1", 0.10}},
       {"hip_r", {"leg_joint_R_1", 0.10}},
       {"shoulder_l", {"Skeleton_arm_joint_L__4_", 0.07}},
-      {"shoulder_r", {"Skeleton_arm_joint_R", 0.07}}};
+      {"shoulder_r", {"Skeleton_arm_joint_R", 0.07}},
+      {"neck", {"Skeleton_neck_joint_2", 0.08}}};
   for (const auto& [ours, theirs] : truth_of) {
     ASSERT_GE(joint(s, ours), 0) << ours;
     const Eigen::Vector3d t = truth.joints[joint(truth, theirs.first)].position;
