@@ -457,6 +457,16 @@ class Builder {
       else still_outside += (still_outside.empty() ? "" : ", ") + s.joints[j].name;
     }
     if (!still_outside.empty()) result.notes.push_back("joint(s) outside the surface: " + still_outside);
+    // The groups the transfer carries, from the joints where they now are (the first ones
+    // belonged to the joints before they moved to their centres), and a ring core at an end
+    // joint too, as a given skeleton gets (a cap's centroid is the extremity's, not the
+    // joint's; the caps still place the end joints above). Skinning RMSE: CesiumMan extracted
+    // 0.659 -> 0.607 % (groups again) -> 0.578 % (and rings), crane 1.1189 -> 1.1178 ->
+    // 1.1159 %.
+    VertexGroupOptions carried = options_.groups;
+    carried.end_caps = false;
+    result.groups =
+        groups_from_bone_coordinates(s, mesh_.V, nearest_visible_bones(mesh_, s), carried);
     const auto degree = joint_degrees(s);
     for (int d : degree) {
       result.ends += d == 1;

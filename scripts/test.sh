@@ -35,7 +35,7 @@ if [[ "${BSC_TEST_SANITIZERS:-1}" != 0 ]]; then
   # Besides the "slow" label: the largest real-data cases, whose code paths the smaller
   # cases of the same files cover under the sanitizers (the release phase runs them all),
   # and the Blender checks, whose time is Blender's own (not instrumented).
-  asan_exclude='RigJob\.GivenCesiumSkeleton|Correspondence\.CranePoseAndItsDecimatedCopy|PointCloudCrane\.MeshSource'
+  asan_exclude='RigJob\.GivenCesiumSkeleton|RigJob\.ExtractedSkeletonRigs|Correspondence\.CranePoseAndItsDecimatedCopy|PointCloudCrane\.MeshSource'
   asan_exclude+='|CraneSihks\.|CliGeometry\.CraneFrameHasOneLinePerFileVertex|GltfBlender\.'
   # halt_on_error: a UBSan report fails the test (it is built with -fno-sanitize-recover).
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}" \

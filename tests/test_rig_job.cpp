@@ -107,6 +107,30 @@ TEST(RigJob, BundledWalkGivesOneConsistentSkeletonAndARigThatReproducesIt) {
   EXPECT_EQ(test::run_bsc({"eval-rig", out.string(), "--regions"}, 60).exit_code, 2);
 }
 
+// The whole bundled walk with the skeleton extracted from its frame 0 (no ../shared
+// needed: the frames share one connectivity, so they are their own truth). The extraction
+// places knees, shoulders and neck at this body's own landmarks and carries ring cores
+// from the joints where they end up: skinning RMSE 0.578 % (0.66-0.71 % for the same
+// frames upside down or in millimetres: the bound leaves room for such draws), against
+// 0.957 % when the knee was the hip's corner, the shoulders a quarter of the arm out and
+// the neck in the head, 0.775 % with the knees alone.
+TEST(RigJob, ExtractedSkeletonRigsTheBundledWalkClosely) {
+  test::TempDir dir;
+  const fs::path out = dir / "out";
+  const auto r =
+      test::run_bsc({"rig", "--quiet", "--source", (bundled_frames() / "frame_000.obj").string(),
+                     "--frames", bundled_frames().string(), "--out", out.string()},
+                    600);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto e = evaluate(out, bundled_frames(), {});
+  std::cout << "[ info ] skinning RMSE " << e["skinning_rmse_percent_of_diagonal"].get<double>()
+            << " % of the diagonal, bone-length CV max " << e["bone_length_cv_max"].get<double>()
+            << "\n";
+  EXPECT_LT(e["skinning_rmse_percent_of_diagonal"].get<double>(), 0.75);
+  EXPECT_LT(e["bone_length_cv_max"].get<double>(), 0.05);
+  EXPECT_EQ(e["inside_rate"].get<double>(), 1.0);
+}
+
 TEST(RigJob, GivenCesiumSkeletonLandsOnTheTrueJoints) {
   BSC_REQUIRE_SHARED(skeleton, "cesiumman/source_skeleton.json");
   BSC_REQUIRE_SHARED(truth_joints, "cesiumman/ground_truth_joints.json");

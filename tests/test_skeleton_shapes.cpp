@@ -172,14 +172,19 @@ TEST(VertexGroups, PartitionCoversEveryVertexAndCoresCentreOnTheirJoints) {
     ASSERT_LT(j, s.skeleton.size());
     ++count[j];
   }
+  const auto degree = joint_degrees(s.skeleton);
   for (int j = 0; j < s.skeleton.size(); ++j) {
     EXPECT_GT(count[j], 0) << s.skeleton.joints[j].name;
     ASSERT_FALSE(s.joint_groups[j].empty());
-    // The joint is the centroid of its core (the joints were moved there).
+    // An inner joint is the centroid of its core (the joints were moved there, and the
+    // core found again around it is the same ring). An end joint was moved to its cap's
+    // centroid, but the core carried is a ring around it: centred within a tenth of the
+    // capsule's radius.
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (int v : s.joint_groups[j]) centroid += c.V.row(v).transpose();
     centroid /= static_cast<double>(s.joint_groups[j].size());
-    EXPECT_LT((centroid - s.skeleton.joints[j].position).norm(), 1e-9);
+    EXPECT_LT((centroid - s.skeleton.joints[j].position).norm(), degree[j] == 1 ? 0.05 : 1e-9)
+        << s.skeleton.joints[j].name;
   }
   // Each vertex belongs to the nearer end of its bone: no vertex is much farther from its
   // joint than from the nearest joint (along the straight capsule).
