@@ -14,9 +14,10 @@
 //    joint, a collar around a junction. Cores of neighbouring joints may overlap (a vertex
 //    near both ends of a short bone); a core is not cut by the partition's half-way
 //    split, which would make a junction's core lopsided when its bones differ in length.
-//    At an end joint (a hand, a foot, the head) of an extracted skeleton the core is its
-//    whole partition group, the distal part of the extremity (see end_caps). A ring's centroid is the limb's centre at the joint in
-//    any pose, where the whole partition group of a bent elbow or knee would put its
+//    With end_caps, an end joint's (a hand's, a foot's, the head's) core is its whole
+//    partition group, the distal part of the extremity: where the extraction places end
+//    joints; the groups it hands on have rings there too. A ring's centroid is the limb's centre at
+//    the joint in any pose, where the whole partition group of a bent elbow or knee would put its
 //    centroid inside the bend, outside the limb.
 #include <vector>
 
@@ -37,9 +38,10 @@ struct VertexGroupOptions {
   double core_width = 0.5;    // core half-width along the skeleton, in local radii
   int min_core_vertices = 12; // a thinner core takes the nearest vertices up to this many
   // An end joint's core is its whole partition group (the extremity past the middle of
-  // its bone) when the joints are placed by the method at their cores' centroids; a
-  // given skeleton's end joint can sit anywhere (at the base of the head, say), so it
-  // gets a ring like the others.
+  // its bone): the extraction places end joints at these cores' centroids. The groups a
+  // skeleton hands on to the transfer have rings at its ends like everywhere (a given
+  // skeleton's end joint can sit anywhere, at the base of the head, say; an extracted
+  // one's: CesiumMan skinning RMSE 0.607 % with caps, 0.578 % with rings).
   bool end_caps = true;
 };
 
