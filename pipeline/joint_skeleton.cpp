@@ -270,6 +270,7 @@ class Builder {
   // its necks stay where they were, in frame 0 and 17 other poses.
   double place_neck(const GraphPath& neck) const {
     const double N = neck.line.length();
+    if (neck.radius.empty()) return pick(neck, 0.25 * N, 0.65 * N, 0.45 * N, 0.1 * N);
     std::vector<double> head_radii{neck.radius.back()};
     int narrowest = -1;
     for (size_t k = 1; k + 1 < neck.nodes.size(); ++k) {
