@@ -7,12 +7,20 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <utility>
 
 #include "polyline.h"
 #include "winding_number.h"
 
 namespace bsc {
 namespace {
+
+// The middle value (the upper one of an even count), 0 for none.
+double median_of(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
 
 // A joint placed on the cleaned graph: at a key node, or at arclength s on a chain.
 struct Placed {
@@ -29,12 +37,7 @@ struct GraphPath {
   std::vector<int> nodes;
   Polyline line;
   std::vector<double> radius;
-  double median_radius() const {
-    std::vector<double> r = radius;
-    if (r.empty()) return 0.0;
-    std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-    return r[r.size() / 2];
-  }
+  double median_radius() const { return median_of(radius); }
 };
 
 class Builder {
@@ -280,9 +283,7 @@ class Builder {
       else if (s >= 0.15 * N && (narrowest < 0 || neck.radius[k] < neck.radius[narrowest]))
         narrowest = static_cast<int>(k);
     }
-    std::nth_element(head_radii.begin(), head_radii.begin() + head_radii.size() / 2,
-                     head_radii.end());
-    if (narrowest >= 0 && neck.radius[narrowest] < 0.6 * head_radii[head_radii.size() / 2])
+    if (narrowest >= 0 && neck.radius[narrowest] < 0.6 * median_of(std::move(head_radii)))
       return neck.line.arclength[narrowest];
     return pick(neck, 0.25 * N, 0.65 * N, 0.45 * N, 0.1 * N);
   }
@@ -292,9 +293,7 @@ class Builder {
     for (size_t c = 0; c < g_.chains.size(); ++c) {
       if (covered_[c]) continue;
       const auto& chain = g_.chains[c];
-      std::vector<double> r = chain.radius;
-      std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-      const auto kept = douglas_peucker(chain.line.points, tolerance(r[r.size() / 2]));
+      const auto kept = douglas_peucker(chain.line.points, tolerance(median_of(chain.radius)));
       for (size_t k = 1; k + 1 < kept.size(); ++k) {
         Placed j;
         j.chain = static_cast<int>(c);
