@@ -418,13 +418,15 @@ class Builder {
 
     // Bone coordinates: each vertex to its nearest bone seen through the inside. (The
     // curve skeleton's ownership is not used here: inside a wide trunk it is lopsided.)
-    const auto coords = nearest_visible_bones(mesh_, s);
-    result.groups = groups_from_bone_coordinates(s, mesh_.V, coords, options_.groups);
+    // These groups (end caps included) only place the joints; the ones handed on are
+    // found again below, around the joints where they end up.
+    const VertexGroups placing =
+        groups_from_bone_coordinates(s, mesh_.V, nearest_visible_bones(mesh_, s), options_.groups);
 
     // Every joint to the centre of the limb at it (its core's centroid) when that centre
     // is inside; a joint still outside is pulled in along its bones.
     const Vertices current = s.positions();
-    const Vertices centres = core_centroids(s, mesh_.V, result.groups);
+    const Vertices centres = core_centroids(s, mesh_.V, placing);
     Vertices both(2 * s.size(), 3);
     both << current, centres;
     const Eigen::VectorXd w = winding_numbers(mesh_.V, mesh_.F, both);
