@@ -6,6 +6,7 @@
 
 #include "bone_transforms.h"
 #include "errors.h"
+#include "hole_filling.h"
 #include "joint_pivots.h"
 #include "joints_inside.h"
 #include "point_set_target.h"
@@ -165,6 +166,32 @@ std::shared_ptr<FrameResult> new_frame(int index, const std::string& file,
 
 }  // namespace
 
+std::shared_ptr<const Mesh> frame_mesh_for_matching(std::shared_ptr<const Mesh> mesh,
+                                                    const JobOptions& options, HoleCaps* caps) {
+  if (caps) *caps = {};
+  if (!options.cap_frame_holes || !mesh || mesh->is_point_set()) return mesh;
+  FilledMesh filled = fill_holes(*mesh);
+  if (filled.holes_filled == 0) return mesh;
+  if (caps) *caps = {filled.holes_filled, filled.mesh.num_vertices() - filled.original_vertices};
+  return std::make_shared<const Mesh>(std::move(filled.mesh));
+}
+
+namespace {
+
+void record_hole_caps(const HoleCaps& caps, FrameResult& frame) {
+  if (caps.holes == 0) return;
+  frame.quality["holes_capped"] = caps.holes;
+  frame.quality["cap_vertices"] = caps.vertices;
+}
+
+// What a frame's later results (rig rounds, repairs) keep of its first one.
+void keep_hole_caps(const FrameResult& from, FrameResult& to) {
+  for (const char* key : {"holes_capped", "cap_vertices"})
+    if (auto it = from.quality.find(key); it != from.quality.end()) to.quality[key] = it->second;
+}
+
+}  // namespace
+
 std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index,
                                                  const std::string& file, Mesh target,
                                                  const JobOptions& options,
@@ -178,7 +205,12 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
                                                  std::shared_ptr<const Mesh> target,
                                                  const JobOptions& options,
                                                  const CancelToken& cancel) {
-  auto frame = new_frame(index, file, target ? std::move(target) : std::make_shared<const Mesh>());
+  HoleCaps caps;
+  auto frame =
+      new_frame(index, file,
+                frame_mesh_for_matching(target ? std::move(target) : std::make_shared<const Mesh>(),
+                                        options, &caps));
+  record_hole_caps(caps, *frame);
   cancel.throw_if_cancelled();
   if (!source.features || source.skeleton.size() == 0) {
     frame->error = file + ": the source has no skeleton or features to transfer";
@@ -214,8 +246,14 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
                                                const FrameResult& frame_in,
                                                const JobOptions& options,
                                                const CancelToken& cancel) {
-  auto frame = new_frame(frame_in.index, frame_in.file, frame_in.mesh);
+  // A frame straight from its file (between keyframes) has its holes capped here; one
+  // from process_frame has them already.
+  HoleCaps caps;
+  auto frame = new_frame(frame_in.index, frame_in.file,
+                         frame_mesh_for_matching(frame_in.mesh, options, &caps));
   frame->surface = frame_in.surface;
+  keep_hole_caps(frame_in, *frame);
+  record_hole_caps(caps, *frame);
   try {
     const auto start = StageClock::now();
     const bool point_set = frame->mesh->is_point_set();

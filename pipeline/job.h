@@ -39,6 +39,10 @@ struct JobOptions {
   // Frames (run_rig_job) are read as point sets: a mesh's faces are dropped. Frames without
   // faces are point sets anyway; the source always stays a mesh.
   bool frames_as_points = false;
+  // A frame mesh with holes is matched, registered and fitted as that mesh with its holes
+  // capped (hole_filling.h); FrameResult::mesh is the capped mesh, whose first vertices
+  // are the file's. Off: the holes are left open.
+  bool cap_frame_holes = true;
   CorrespondenceOptions correspondence;
   TransferOptions transfer;
   SkinningOptions skinning;
@@ -193,6 +197,17 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
                                                    const JobOptions& options,
                                                    const CancelToken& cancel,
                                                    const ProgressCallback& progress = {});
+
+// `mesh` with its holes capped when `options.cap_frame_holes` asks for it and it has any
+// (hole_filling.h); else `mesh` itself. `caps`, when given, receives how many holes were
+// capped and how many vertices the caps added (after the file's own).
+struct HoleCaps {
+  int holes = 0;
+  int vertices = 0;
+};
+std::shared_ptr<const Mesh> frame_mesh_for_matching(std::shared_ptr<const Mesh> mesh,
+                                                    const JobOptions& options,
+                                                    HoleCaps* caps = nullptr);
 
 // Correspondence, transfer and bone transforms of one target, a mesh or a point set (no
 // faces). Never throws for a bad frame: the problem goes into FrameResult::error.

@@ -46,7 +46,7 @@ nlohmann::ordered_json report_json(const SourceResult& source,
   s["notes"] = source.notes;
   std::vector<Vertices> joints;
   std::map<std::string, double> stage_totals;
-  int symmetric_flips = 0;
+  int symmetric_flips = 0, frames_capped = 0;
   double inside_sum = 0;
   int inside_frames = 0;
   auto& list = r["frames"] = nlohmann::ordered_json::array();
@@ -58,7 +58,11 @@ nlohmann::ordered_json report_json(const SourceResult& source,
       list.push_back(e);
       continue;
     }
-    e["vertices"] = f->mesh->num_vertices();
+    // The file's vertices: a capped frame's mesh has its caps' after them (job.h).
+    const auto caps = f->quality.find("cap_vertices");
+    e["vertices"] =
+        f->mesh->num_vertices() - (caps != f->quality.end() ? static_cast<int>(caps->second) : 0);
+    if (auto it = f->quality.find("holes_capped"); it != f->quality.end()) ++frames_capped;
     if (f->mesh->is_point_set()) e["point_set"] = true;
     e["symmetry"] = f->symmetry;
     e["symmetry_confidence"] = f->symmetry_confidence;
@@ -82,6 +86,7 @@ nlohmann::ordered_json report_json(const SourceResult& source,
 
   q["transfer_inside_rate"] = inside_frames ? inside_sum / inside_frames : 0.0;
   q["intrinsic_best_rejected_as_mirrored"] = symmetric_flips;
+  q["frames_with_holes_capped"] = frames_capped;
   if (!fit_history.empty()) {
     q["skinning_fit_rmse_before_refinement"] = fit_history.front();
     q["skinning_fit_rmse"] = fit_history.back();

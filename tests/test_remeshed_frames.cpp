@@ -22,18 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json rig_and_evaluate(const fs::path& source, const fs::path& frames,
-                                const fs::path& truth, const fs::path& out) {
-  const auto r = test::run_bsc({"rig", "--quiet", "--source", source.string(), "--frames",
-                                frames.string(), "--out", out.string()},
-                               600);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  const auto e =
-      test::run_bsc({"eval-rig", out.string(), "--json", "--truth", truth.string()}, 300);
-  EXPECT_EQ(e.exit_code, 0) << e.err;
-  return nlohmann::json::parse(e.out);
-}
-
 // A copy of `mesh` with about `vertices` vertices: decimated, then each vertex moved a random
 // 0-40 % of the way to a neighbour it had in `mesh` (a point of the original surface).
 Mesh remeshed_copy(const Mesh& mesh, int vertices, unsigned seed) {
@@ -72,8 +60,10 @@ TEST(RemeshedFrames, GiveTheRigOfTheOriginalFrames) {
     write_obj(remeshed / name, copy);
   }
   const fs::path source = bundled / "frame_000.obj";
-  const auto on_originals = rig_and_evaluate(source, originals, originals, dir / "rig_originals");
-  const auto on_remeshed = rig_and_evaluate(source, remeshed, originals, dir / "rig_remeshed");
+  const auto on_originals =
+      test::rig_and_evaluate(source, originals, originals, dir / "rig_originals");
+  const auto on_remeshed =
+      test::rig_and_evaluate(source, remeshed, originals, dir / "rig_remeshed");
   const double rmse_originals = on_originals["skinning_rmse_percent_of_diagonal"].get<double>();
   const double rmse_remeshed = on_remeshed["skinning_rmse_percent_of_diagonal"].get<double>();
   std::cout

@@ -252,4 +252,42 @@ std::vector<std::vector<std::string>> read_rows(const std::filesystem::path& pat
   return rows;
 }
 
+Mesh cut_hole(const Mesh& mesh, const Eigen::Vector3d& centre, double radius) {
+  std::vector<char> removed(mesh.num_vertices(), 0);
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    removed[v] = (mesh.V.row(v).transpose() - centre).norm() < radius;
+  std::vector<Eigen::RowVector3i> kept;
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    if (!removed[mesh.F(f, 0)] && !removed[mesh.F(f, 1)] && !removed[mesh.F(f, 2)])
+      kept.push_back(mesh.F.row(f));
+  std::vector<int> index(mesh.num_vertices(), -1);
+  std::vector<char> used(mesh.num_vertices(), 0);
+  for (const auto& f : kept)
+    for (int c = 0; c < 3; ++c) used[f[c]] = 1;
+  Mesh out;
+  int n = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (used[v]) index[v] = n++;
+  out.V.resize(n, 3);
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (used[v]) out.V.row(index[v]) = mesh.V.row(v);
+  out.F.resize(static_cast<int>(kept.size()), 3);
+  for (size_t f = 0; f < kept.size(); ++f)
+    for (int c = 0; c < 3; ++c) out.F(f, c) = index[kept[f][c]];
+  return out;
+}
+
+nlohmann::json rig_and_evaluate(const std::filesystem::path& source,
+                                const std::filesystem::path& frames,
+                                const std::filesystem::path& truth,
+                                const std::filesystem::path& out) {
+  const auto r = run_bsc({"rig", "--quiet", "--source", source.string(), "--frames",
+                          frames.string(), "--out", out.string()},
+                         600);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto e = run_bsc({"eval-rig", out.string(), "--json", "--truth", truth.string()}, 300);
+  EXPECT_EQ(e.exit_code, 0) << e.err;
+  return e.exit_code == 0 ? nlohmann::json::parse(e.out) : nlohmann::json::object();
+}
+
 }  // namespace bsc::test

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ Mesh capsule(double length, double radius, int rings, int segments);
 // Open flat grid in the z = 0 plane, [0, size]^2, (n+1)^2 vertices.
 Mesh grid(int n, double size = 1.0, bool jitter = false);
 Mesh cube();
+// `mesh` without the faces that touch a vertex within `radius` of `centre`, and without
+// the vertices then in no face (a scan's gap: the points are missing too).
+Mesh cut_hole(const Mesh& mesh, const Eigen::Vector3d& centre, double radius);
 
 // A temporary directory removed when the object dies.
 class TempDir {
@@ -53,6 +57,12 @@ struct CommandResult {
 // Runs the built `bsc` with arguments (each shell-quoted), capturing stdout and stderr.
 CommandResult run_bsc(const std::vector<std::string>& arguments, int timeout_seconds = 600);
 CommandResult run_command(const std::string& command, int timeout_seconds = 600);
+// `bsc rig` of `frames` from `source` into `out`, then `bsc eval-rig --json` against
+// `truth`: the evaluation's figures (both commands are expected to succeed).
+nlohmann::json rig_and_evaluate(const std::filesystem::path& source,
+                                const std::filesystem::path& frames,
+                                const std::filesystem::path& truth,
+                                const std::filesystem::path& out);
 std::string shell_quote(const std::string& s);  // one word for sh, whatever s holds
 
 void write_text(const std::filesystem::path& path, const std::string& text);

@@ -1,0 +1,80 @@
+// Frames with holes: the bundled walk with two patches (each within 4 % of the diagonal of a
+// random vertex) cut out of every other frame but the source, faces and vertices alike, as
+// a scanner's gaps would leave them. The rig is bound to the whole source, so it can be
+// compared with the whole original frames: with the holes capped for matching
+// (JobOptions::cap_frame_holes) it must reproduce them about as well as the rig found
+// from the whole frames (measured: 0.77 % against 0.55 % of the diagonal, and 1.14 % with
+// the holes left open, `--open-holes`).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mesh_io.h"
+#include "test_support.h"
+#include "topology.h"
+
+namespace bsc {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `mesh` with `holes` patches cut out (test::cut_hole), each within `radius` of a random
+// vertex.
+Mesh with_holes(const Mesh& mesh, int holes, double radius, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, mesh.num_vertices() - 1);
+  std::vector<Eigen::Vector3d> centres;
+  for (int h = 0; h < holes; ++h) centres.push_back(mesh.V.row(pick(rng)).transpose());
+  Mesh out = mesh;
+  for (const auto& centre : centres) out = test::cut_hole(out, centre, radius);
+  return out;
+}
+
+TEST(HoledFrames, GiveTheRigOfTheWholeFrames) {
+  const fs::path bundled = test::source_dir() / "assets" / "cesiumman" / "frames";
+  test::TempDir dir;
+  const fs::path originals = dir / "originals", holed = dir / "holed";
+  fs::create_directories(originals);
+  fs::create_directories(holed);
+  const fs::path source = bundled / "frame_000.obj";
+  for (int k = 0; k < 24; k += 2) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%03d.obj", k);
+    fs::create_symlink(bundled / name, originals / name);
+    if (k == 0) {
+      fs::create_symlink(bundled / name, holed / name);
+      continue;
+    }
+    const Mesh mesh = load_mesh(bundled / name).mesh;
+    const double diagonal = bounding_box(mesh.V).diagonal();
+    // Holes, not cut-off parts: a patch that severs a wrist or an ankle is drawn again.
+    Mesh copy;
+    for (unsigned seed = k;; seed += 100) {
+      copy = with_holes(mesh, 2, 0.04 * diagonal, seed);
+      std::vector<int> label;
+      if (connected_components(copy.num_vertices(), copy.F, label) == 1) break;
+    }
+    ASSERT_LT(copy.num_vertices(), mesh.num_vertices() - 20);
+    write_obj(holed / name, copy);
+  }
+  const auto on_originals =
+      test::rig_and_evaluate(source, originals, originals, dir / "rig_originals");
+  const auto on_holed = test::rig_and_evaluate(source, holed, originals, dir / "rig_holed");
+  const double rmse_originals = on_originals["skinning_rmse_percent_of_diagonal"].get<double>();
+  const double rmse_holed = on_holed["skinning_rmse_percent_of_diagonal"].get<double>();
+  std::cout << "[ info ] skinning RMSE against the whole frames (% of the diagonal): rig from "
+               "them "
+            << rmse_originals << ", from their holed copies " << rmse_holed << "\n";
+  EXPECT_EQ(on_holed["frames"].get<int>(), 12);
+  EXPECT_LT(rmse_holed, 1.4 * rmse_originals + 0.1);
+  EXPECT_LT(on_holed["bone_length_cv_max"].get<double>(),
+            on_originals["bone_length_cv_max"].get<double>() + 0.02);
+  EXPECT_GE(on_holed["inside_rate"].get<double>(), 0.98);
+}
+
+}  // namespace
+}  // namespace bsc
