@@ -76,5 +76,71 @@ TEST(HoledFrames, GiveTheRigOfTheWholeFrames) {
   EXPECT_GE(on_holed["inside_rate"].get<double>(), 0.98);
 }
 
+// `bsc correspond` onto a holed target: the map is read off the capped target, so it is
+// about as close as the map onto the whole target; a source vertex that lands on a cap
+// gets -1, and only vertices near a hole do (measured on the walk's frame 12, mean error
+// x diagonal: 0.0070 onto the whole frame, 0.0113 onto the capped holed copy, 0.075 with
+// `--open-holes`).
+TEST(HoledFrames, CorrespondMapsOntoAHoledTargetAndMarksTheHoles) {
+  const fs::path bundled = test::source_dir() / "assets" / "cesiumman" / "frames";
+  test::TempDir dir;
+  const fs::path source = bundled / "frame_000.obj", whole = bundled / "frame_012.obj";
+  const Mesh truth = load_mesh(whole).mesh;
+  const double diagonal = bounding_box(truth.V).diagonal(), radius = 0.04 * diagonal;
+  // Two holes that cut nothing off (drawn again until the copy is one piece).
+  Mesh holed;
+  for (unsigned seed = 1;; ++seed) {
+    holed = with_holes(truth, 2, radius, seed);
+    std::vector<int> label;
+    if (connected_components(holed.num_vertices(), holed.F, label) == 1 &&
+        holed.num_vertices() < truth.num_vertices() - 20)
+      break;
+  }
+  // The kept vertices in order: cut_hole keeps the order, so match them by position.
+  std::vector<int> original(holed.num_vertices(), -1);
+  for (int v = 0, u = 0; v < holed.num_vertices(); ++v) {
+    while ((truth.V.row(u) - holed.V.row(v)).norm() > 1e-12) ++u;
+    original[v] = u++;
+  }
+  std::vector<char> kept(truth.num_vertices(), 0);
+  for (int u : original) kept[u] = 1;
+  write_obj(dir / "holed.obj", holed);
+  auto mean_error = [&](const fs::path& target, bool renumbered, int* unmatched) {
+    const auto r = test::run_bsc(
+        {"correspond", source.string(), target.string(), "--out", (dir / "map.txt").string()});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = test::read_rows(dir / "map.txt");
+    EXPECT_EQ(static_cast<int>(rows.size()), truth.num_vertices());
+    double sum = 0;
+    int count = 0;
+    *unmatched = 0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const int m = std::stoi(rows[i].at(0));
+      if (m < 0) {
+        ++*unmatched;
+        double nearest = 1e300;  // from the nearest vertex the holes took
+        for (int u = 0; u < truth.num_vertices(); ++u)
+          if (!kept[u]) nearest = std::min(nearest, (truth.V.row(u) - truth.V.row(i)).norm());
+        EXPECT_LT(nearest, 0.05 * diagonal) << "source vertex " << i << " is not near a hole";
+        continue;
+      }
+      const int t = renumbered ? original.at(m) : m;
+      sum += (truth.V.row(t) - truth.V.row(i)).norm();
+      ++count;
+    }
+    return sum / std::max(count, 1) / diagonal;
+  };
+  int unmatched_whole = 0, unmatched_holed = 0;
+  const double error_whole = mean_error(whole, false, &unmatched_whole);
+  const double error_holed = mean_error(dir / "holed.obj", true, &unmatched_holed);
+  std::cout << "[ info ] mean map error (x diagonal): onto the whole frame " << error_whole
+            << ", onto the holed copy " << error_holed << " (" << unmatched_holed
+            << " source vertices over its holes, -1)\n";
+  EXPECT_EQ(unmatched_whole, 0);
+  EXPECT_GT(unmatched_holed, 0);
+  EXPECT_LE(unmatched_holed, truth.num_vertices() - holed.num_vertices() + 50);
+  EXPECT_LT(error_holed, 1.5 * error_whole + 0.002);
+}
+
 }  // namespace
 }  // namespace bsc

@@ -1,5 +1,6 @@
 // bsc correspond SOURCE TARGET --out MAP: the dense map, one 0-based target vertex index
-// per line, line i for source vertex i (the files' own vertex numbering).
+// per line, line i for source vertex i (the files' own vertex numbering; -1 where there is
+// none: a source vertex the loader dropped, or one over a hole of the target).
 // bsc eval-correspond SOURCE TARGET...: geodesic error against the identity (only for
 // sequences that share one connectivity, for evaluation).
 #include <iomanip>
@@ -13,6 +14,7 @@
 #include "correspondence.h"
 #include "correspondence_eval.h"
 #include "errors.h"
+#include "hole_filling.h"
 #include "point_set_target.h"
 #include "sequence.h"
 #include "validation.h"
@@ -20,12 +22,17 @@
 namespace bsc::cli {
 namespace {
 
+// A target vertex's number in its file; -1 for a vertex of a cap over one of its holes.
+int target_file_vertex(const LoadedMesh& t, int v) {
+  return v < static_cast<int>(t.file_index.size()) ? t.file_index[v] : -1;
+}
+
 nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMesh& s,
                                    const LoadedMesh& t) {
   nlohmann::ordered_json j;
   auto& pairs = j["base_points"] = nlohmann::ordered_json::array();
   for (const auto& [a, b] : r.base_pairs)
-    pairs.push_back({{"source", s.file_index[a]}, {"target", t.file_index[b]}});
+    pairs.push_back({{"source", s.file_index[a]}, {"target", target_file_vertex(t, b)}});
   j["symmetry"] = {{"decision", r.mirrored_intrinsic_best ? "mirror of the intrinsic best rejected"
                                                           : "intrinsic best kept"},
                    {"orientation_score", r.orientation_score},
@@ -43,6 +50,7 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
     bool json = false;
     bool as_points = false;
     bool paper_only = false;
+    bool open_holes = false;
     long long max_vertices = kDefaultMaxVertices;
   };
   auto o = std::make_shared<Options>();
@@ -57,6 +65,9 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--as-points", o->as_points,
                 "Use the target's vertices as a point set (its faces dropped)");
   add_max_vertices_option(cmd, o->max_vertices);
+  cmd->add_flag("--open-holes", o->open_holes,
+                "Match a target mesh with holes as it is, instead of with its holes capped (the "
+                "default; a source vertex that lands on a cap, over a hole, gets -1)");
   cmd->add_flag(
       "--paper-only", o->paper_only,
       "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
@@ -70,9 +81,13 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       options.register_surfaces = !o->paper_only;
       auto& cancel = interrupt_token();
       ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);
+      // A target with holes is matched with them capped (hole_filling.h); the caps'
+      // vertices come after the file's.
+      const FilledMesh target =
+          o->open_holes ? FilledMesh{t.mesh, t.mesh.num_vertices(), 0, 0} : fill_holes(t.mesh);
       ShapeFeatures ft;
       try {
-        ft = target_features(t.mesh, options, &cancel);
+        ft = target_features(target.mesh, options, &cancel);
       } catch (const std::invalid_argument& e) {
         throw InputError(o->target, e.what());  // a point set spanning no surface
       }
@@ -82,12 +97,14 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       int file_vertices = 0;
       for (int v : s.file_index) file_vertices = std::max(file_vertices, v + 1);
       std::vector<int> by_file(file_vertices, -1);
-      for (size_t i = 0; i < r.map.size(); ++i) by_file[s.file_index[i]] = t.file_index[r.map[i]];
+      for (size_t i = 0; i < r.map.size(); ++i)
+        by_file[s.file_index[i]] = target_file_vertex(t, r.map[i]);
       write_file_atomically(o->out, [&](std::ostream& out) {
         for (int v : by_file) out << v << '\n';
       });
       if (o->json) {
         auto j = result_json(r, s, t);
+        j["holes_capped"] = target.holes_filled;
         for (const auto& [k, v] : fs.timings_ms) j["source_timings_ms"][k] = v;
         for (const auto& [k, v] : ft.timings_ms) j["target_timings_ms"][k] = v;
         std::cout << j.dump(2) << '\n';
