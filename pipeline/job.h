@@ -127,7 +127,11 @@ struct JobOptions {
   // frame was registered from a rig already). CesiumMan (24 frames, 7 keyframes): 0.976 ->
   // 1.136 %, with its given skeleton 0.433 -> 0.579 %. The frames between keyframes moved
   // 0.0006-0.026 from their posed start; the same frames shuffled (the keyframes then
-  // unrelated poses) 0.041-0.71. 0 or 1: every frame on its own.
+  // unrelated poses) 0.041-0.71. 0 or 1: every frame on its own. Since 2026-12-21 a
+  // keyframe that aligns far worse than the others (keyframe_max_cost_ratio) poses nothing
+  // and is found again as without keyframes: crane, stride 4, two rig rounds: 1.17-1.30 %
+  // (frame 48 posed from a wrong keyframe: 5.8 %) -> 1.092 % (worst frame 1.89 %; 1.116 %
+  // without keyframes); CesiumMan 0.636 % (0.578 % without).
   int keyframe_stride = 0;
   double keyframe_max_move = 0.035;
   // Two keyframes whose placements differ by more than this (placement_jump, x sqrt(area))
@@ -135,6 +139,10 @@ struct JobOptions {
   // stride 4: 0.32 at most in order, and 0.46 or more for three quarters of the gaps
   // between shuffled frames).
   double keyframe_max_gap = 0.3;
+  // A keyframe whose alignment cost exceeds this many times the keyframes' median (plus
+  // tracking_cost_margin) poses no frame: the frames on either side of it are found on
+  // their own.
+  double keyframe_max_cost_ratio = 1.5;
 };
 
 // Everything computed on the source pose, shared read-only by every frame.

@@ -183,6 +183,35 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   key_frames = register_frames_to_rig(source, key_rig, key_frames, options, cancel, progress);
   for (size_t k = 0; k < keys.size(); ++k) frames[keys[k]] = key_frames[k];
   lap("frames: keyframe rig registration");
+  // A keyframe that aligns far worse than keyframes usually do is likely wrong in part (a
+  // limb or a side mistaken) and would pose its neighbours as wrongly: they are found on
+  // their own, and the rig rounds then place it again from them.
+  std::vector<double> key_costs;
+  for (const auto& f : key_frames)
+    if (f->ok()) key_costs.push_back(f->quality.at("alignment_cost"));
+  double usual_cost = 0;
+  if (!key_costs.empty()) {
+    std::nth_element(key_costs.begin(), key_costs.begin() + key_costs.size() / 2, key_costs.end());
+    usual_cost = key_costs[key_costs.size() / 2];
+  }
+  std::vector<char> trusted(keys.size(), 0);
+  for (size_t k = 0; k < keys.size(); ++k)
+    trusted[k] = key_frames[k]->ok() &&
+                 key_frames[k]->quality.at("alignment_cost") <=
+                     options.keyframe_max_cost_ratio * usual_cost + options.tracking_cost_margin;
+  // Such a keyframe is found again as without keyframes (first_pass), and that result
+  // kept: the rig rounds then place it again from its neighbours' rig. (Its first-pass
+  // alignment cost, before any map round, is no measure against its keyframe result's.)
+  std::vector<int> doubtful;
+  for (size_t k = 0; k < keys.size(); ++k)
+    if (!trusted[k] && key_frames[k]->ok()) doubtful.push_back(static_cast<int>(k));
+  parallel_for(static_cast<int>(doubtful.size()), options.threads, [&](int n) {
+    cancel.throw_if_cancelled();
+    const int k = doubtful[n];
+    auto again = process(keys[k], first_pass);
+    if (again->ok()) frames[keys[k]] = std::move(again);
+  });
+  cancel.throw_if_cancelled();
 
   std::vector<int> between;
   for (int i = 0; i < total; ++i)
@@ -197,7 +226,8 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
     auto loaded = load_frame(i);
     if (!loaded->ok()) {
       result = loaded;
-    } else if (ra >= 0 && rb >= 0 && !loaded->mesh->is_point_set() &&
+    } else if (ra >= 0 && rb >= 0 && trusted[k - 1] && trusted[k] &&
+               !loaded->mesh->is_point_set() &&
                placement_jump(*key_frames[k - 1], *key_frames[k]) <= options.keyframe_max_gap) {
       const double t = static_cast<double>(i - keys[k - 1]) / (keys[k] - keys[k - 1]);
       const auto& ga = key_rig.frames[ra].global;
