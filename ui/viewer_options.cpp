@@ -22,6 +22,8 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
   app.add_option("--threads", o.threads, "Frame workers (0: every core but one)")
       ->check(CLI::Range(0, 256));
   app.add_flag("--as-points", o.as_points, "Read the frames as point sets (their faces dropped)");
+  app.add_flag("--open-holes", o.open_holes,
+               "Match frame meshes with holes as they are (default: with their holes capped)");
   app.add_flag("--headless", o.headless, "No window: render off-screen (EGL, else OSMesa)");
   app.add_option("--headless-api", o.headless_api, "Force the headless OpenGL: auto, egl, osmesa")
       ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
@@ -105,6 +107,7 @@ RunRequest resolve_run_request(const ViewerOptions& o, const std::string& execut
   request.source = source;
   request.job.threads = o.threads;
   request.job.frames_as_points = o.as_points;
+  request.job.cap_frame_holes = !o.open_holes;
   request.job.source_skeleton_file = o.skeleton;
   request.first_frame = o.frame;
   return request;

@@ -13,6 +13,7 @@ struct ViewerOptions {
   std::string skeleton;             // given source skeleton (pipeline option)
   int threads = 0;                  // frame workers; 0: every core but one
   bool as_points = false;           // frames read as point sets (faces dropped)
+  bool open_holes = false;          // frame meshes matched with their holes left open
   bool headless = false;
   std::string headless_api = "auto";  // auto | egl | osmesa
   int frame = 0;                      // frame shown first (and in --screenshot)

@@ -174,6 +174,10 @@ void Viewer::draw_pipeline_panel() {
   ImGui::SameLine();
   rerun |= ImGui::Checkbox("frames as points", &request_.job.frames_as_points);
   help_marker("Point-set targets: frames without faces; as points: every frame's faces dropped.");
+  rerun |= ImGui::Checkbox("cap frame holes", &request_.job.cap_frame_holes);
+  help_marker(
+      "A frame mesh with holes is matched with them capped (shown with its caps); off: "
+      "matched as it is.");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(70.0f);
   ImGui::SliderInt("threads", &request_.job.threads, 0, std::max(1, resolve_thread_count(0)));
@@ -354,9 +358,20 @@ void Viewer::draw_stats_panel() {
   if (source_)
     ImGui::Text("source: %d vertices, %d faces", source_->mesh.num_vertices(),
                 source_->mesh.num_faces());
-  if (shown_frame_)
-    ImGui::Text("frame %d: %d vertices%s", shown_frame_->index, shown_frame_->mesh->num_vertices(),
-                shown_frame_->mesh->is_point_set() ? " (points)" : "");
+  if (shown_frame_) {
+    // A capped frame's mesh has its caps' vertices after the file's (job.h).
+    const auto& quality = shown_frame_->quality;
+    const auto holes = quality.find("holes_capped"), caps = quality.find("cap_vertices");
+    const int cap_vertices = caps != quality.end() ? static_cast<int>(caps->second) : 0;
+    if (holes != quality.end())
+      ImGui::Text("frame %d: %d vertices, %d caps", shown_frame_->index,
+                  shown_frame_->mesh->num_vertices() - cap_vertices,
+                  static_cast<int>(holes->second));
+    else
+      ImGui::Text("frame %d: %d vertices%s", shown_frame_->index,
+                  shown_frame_->mesh->num_vertices(),
+                  shown_frame_->mesh->is_point_set() ? " (points)" : "");
+  }
 
   // Per-frame quality (e.g. bone-length error) from FrameResult::quality.
   const auto frames = worker_.frames();
