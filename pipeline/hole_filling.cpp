@@ -64,48 +64,81 @@ FilledMesh fill_holes(const Mesh& mesh, const HoleFillingOptions& options) {
       ++out.holes_left;
       continue;
     }
+    // The rim parametrised by arc length (0 at loop[0], 1 all the way round).
+    std::vector<double> at(m + 1, 0.0);
     Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
-    double rim_length = 0;
     for (int i = 0; i < m; ++i) {
       centroid += mesh.V.row(loop[i]);
-      rim_length += (mesh.V.row(loop[(i + 1) % m]) - mesh.V.row(loop[i])).norm();
+      at[i + 1] = at[i] + (mesh.V.row(loop[(i + 1) % m]) - mesh.V.row(loop[i])).norm();
     }
     centroid /= m;
+    const double rim_length = at[m];
+    if (!(rim_length > 0)) {
+      ++out.holes_left;
+      continue;
+    }
+    for (double& u : at) u /= rim_length;
+    auto rim_point = [&](double u) {  // the rim at parameter u in [0, 1)
+      const int i = static_cast<int>(std::upper_bound(at.begin(), at.end(), u) - at.begin()) - 1;
+      const int k = std::clamp(i, 0, m - 1);
+      const double span = at[k + 1] - at[k], t = span > 0 ? (u - at[k]) / span : 0.0;
+      return Eigen::RowVector3d((1 - t) * mesh.V.row(loop[k]) + t * mesh.V.row(loop[(k + 1) % m]));
+    };
     double radius = 0;
     for (int v : loop) radius += (mesh.V.row(v) - centroid).norm();
     radius /= m;
     const double edge = rim_length / m;
-    // Rings at about the rim's edge length apart; each keeps the rim's vertex count.
-    const int rings =
-        edge > 0 ? std::clamp(static_cast<int>(std::lround(radius / edge)) - 1, 0, 32) : 0;
+    // Rings about an edge length apart, each with as many vertices as its length takes at
+    // the rim's spacing, so the cap is about as dense as the mesh around it.
+    const int rings = std::clamp(static_cast<int>(std::lround(radius / edge)) - 1, 0, 32);
     std::vector<int> previous(loop.begin(), loop.end());
+    std::vector<double> previous_at(at.begin(), at.end() - 1);
     auto link = [&](int a, int b) {
       if (a >= mesh.num_vertices()) cap_neighbours[a].push_back(b);
       if (b >= mesh.num_vertices()) cap_neighbours[b].push_back(a);
     };
+    auto triangle = [&](int a, int b, int c) {
+      faces.emplace_back(a, b, c);
+      link(a, b);
+      link(b, c);
+      link(c, a);
+    };
+    // Triangles between two closed rings (parameters increasing from about 0), oriented as
+    // the cap: each rim edge a -> b is traversed b -> a.
+    auto zip = [&](const std::vector<int>& outer, const std::vector<double>& outer_at,
+                   const std::vector<int>& inner, const std::vector<double>& inner_at) {
+      const int a = static_cast<int>(outer.size()), b = static_cast<int>(inner.size());
+      int i = 0, j = 0;
+      while (i < a || j < b) {
+        const double next_outer = i < a ? (i + 1 < a ? outer_at[i + 1] : 1.0 + outer_at[0]) : 2.0;
+        const double next_inner = j < b ? (j + 1 < b ? inner_at[j + 1] : 1.0 + inner_at[0]) : 2.0;
+        if (next_outer <= next_inner) {
+          triangle(outer[(i + 1) % a], outer[i % a], inner[j % b]);
+          ++i;
+        } else {
+          triangle(outer[i % a], inner[j % b], inner[(j + 1) % b]);
+          ++j;
+        }
+      }
+    };
     for (int k = 1; k <= rings; ++k) {
       const double s = static_cast<double>(k) / (rings + 1);
-      std::vector<int> ring(m);
-      for (int i = 0; i < m; ++i) {
-        ring[i] = next_vertex++;
-        points.push_back((1 - s) * mesh.V.row(loop[i]) + s * centroid);
+      const int count = std::max(3, static_cast<int>(std::lround(m * (1 - s))));
+      std::vector<int> ring(count);
+      std::vector<double> ring_at(count);
+      for (int j = 0; j < count; ++j) {
+        ring_at[j] = static_cast<double>(j) / count;
+        ring[j] = next_vertex++;
+        points.push_back((1 - s) * rim_point(ring_at[j]) + s * centroid);
       }
-      for (int i = 0; i < m; ++i) {
-        const int j = (i + 1) % m;
-        faces.emplace_back(previous[j], previous[i], ring[i]);
-        faces.emplace_back(previous[j], ring[i], ring[j]);
-        link(previous[i], ring[i]);
-        link(previous[j], ring[i]);
-        link(ring[i], ring[j]);
-      }
+      zip(previous, previous_at, ring, ring_at);
       previous = std::move(ring);
+      previous_at = std::move(ring_at);
     }
     const int centre = next_vertex++;
     points.push_back(centroid);
-    for (int i = 0; i < m; ++i) {
-      faces.emplace_back(previous[(i + 1) % m], previous[i], centre);
-      link(previous[i], centre);
-    }
+    const int last = static_cast<int>(previous.size());
+    for (int i = 0; i < last; ++i) triangle(previous[(i + 1) % last], previous[i], centre);
     ++out.holes_filled;
   }
   if (points.empty()) return out;

@@ -5,8 +5,12 @@
 // and the rim pulls the registered source into the gap, so one missing patch can turn a
 // frame's whole map (crane frames with three holes of 4 % of the diagonal each: mean map
 // error 1.1 -> 3-25 % of the diagonal). A cap stands in for the missing patch: rings
-// from the rim towards its centroid, at about the rim's edge length, then smoothed with
-// the rim held, so the capped surface is closed and evenly sampled.
+// from the rim towards its centroid, about the rim's edge length apart and spaced along
+// as the rim is (so shorter rings have fewer vertices), then smoothed with the rim held:
+// the capped surface is closed and about as densely sampled as the mesh. (Rings that all
+// kept the rim's vertex count, crowding towards the centre, gave twice the cap vertices
+// for the same figures within noise: crane subsample with holes 1.456 against 1.472 %,
+// CesiumMan 0.770 against 0.817 %, a map 0.0113 against 0.0105.)
 #include <vector>
 
 #include "mesh.h"

@@ -48,7 +48,8 @@ TEST(HoleFilling, CapsASpheresHolesIntoAClosedOrientedSurface) {
   const int cap_vertices = V - holed.num_vertices();
   const int missing = sphere.num_vertices() - holed.num_vertices();
   EXPECT_GT(cap_vertices, missing / 2);
-  EXPECT_LT(cap_vertices, 3 * missing);
+  EXPECT_LT(cap_vertices, 2 * missing);
+  std::cout << "[ info ] " << missing << " vertices cut out, " << cap_vertices << " in the caps\n";
   for (int v = holed.num_vertices(); v < V; ++v) {
     const double r = filled.mesh.V.row(v).norm();
     EXPECT_LE(r, 1.0 + 1e-9);
