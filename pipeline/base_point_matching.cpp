@@ -6,6 +6,8 @@
 #include <limits>
 #include <set>
 
+#include "median.h"
+
 namespace bsc {
 namespace {
 
@@ -36,8 +38,7 @@ std::vector<BasePointMatch> match_base_points(const BasePointSet& source, const 
       desc(i, j) = (source.descriptors.row(i) - target.descriptors.row(j)).norm();
       all.push_back(desc(i, j));
     }
-  std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
-  const double median = std::max(all[all.size() / 2], 1e-12);
+  const double median = std::max(median_of(std::move(all)), 1e-12);
   desc /= median;
 
   // Beam search over source points, most distinctive first would be better, but the

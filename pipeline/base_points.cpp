@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "geodesics.h"
+#include "median.h"
 
 namespace bsc {
 
@@ -13,9 +14,7 @@ std::vector<int> local_maxima(const FastMarching& geodesics, const Eigen::Vector
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return summary[a] > summary[b]; });
-  std::vector<double> sorted(summary.data(), summary.data() + n);
-  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-  const double median = sorted[n / 2];
+  const double median = median_of(std::vector<double>(summary.data(), summary.data() + n));
   const double top = n ? summary[order[0]] : 0.0;
   const double floor = median + min_prominence * (top - median);
 

@@ -9,18 +9,12 @@
 #include <numeric>
 #include <utility>
 
+#include "median.h"
 #include "polyline.h"
 #include "winding_number.h"
 
 namespace bsc {
 namespace {
-
-// The middle value (the upper one of an even count), 0 for none.
-double median_of(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
-}
 
 // A joint placed on the cleaned graph: at a key node, or at arclength s on a chain.
 struct Placed {

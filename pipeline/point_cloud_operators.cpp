@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "median.h"
+
 namespace bsc {
 
 MeshOperators point_cloud_operators(const PointCloud& cloud, const OneRings& rings,
@@ -34,8 +36,7 @@ MeshOperators point_cloud_operators(const PointCloud& cloud, const OneRings& rin
     if (mass[i] > 0) positive.push_back(mass[i]);
   if (positive.empty())
     throw std::invalid_argument("no point has a one-ring: the points do not span a surface");
-  std::nth_element(positive.begin(), positive.begin() + positive.size() / 2, positive.end());
-  const double floor = 1e-3 * positive[positive.size() / 2];
+  const double floor = 1e-3 * median_of(std::move(positive));
   for (int i = 0; i < n; ++i)
     if (!(mass[i] > 0)) mass[i] = floor;
   MeshOperators ops = mesh_operators(std::move(L), std::move(mass), options);

@@ -11,6 +11,7 @@
 #include "atomic_file.h"
 #include "errors.h"
 #include "gltf_export.h"
+#include "median.h"
 #include "metrics.h"
 #include "point_set_target.h"
 #include "rig_outputs.h"
@@ -189,11 +190,7 @@ void process_with_keyframes(const SourceResult& source, int total, const JobOpti
   std::vector<double> key_costs;
   for (const auto& f : key_frames)
     if (f->ok()) key_costs.push_back(f->quality.at("alignment_cost"));
-  double usual_cost = 0;
-  if (!key_costs.empty()) {
-    std::nth_element(key_costs.begin(), key_costs.begin() + key_costs.size() / 2, key_costs.end());
-    usual_cost = key_costs[key_costs.size() / 2];
-  }
+  const double usual_cost = median_of(std::move(key_costs));
   std::vector<char> trusted(keys.size(), 0);
   for (size_t k = 0; k < keys.size(); ++k)
     trusted[k] = key_frames[k]->ok() &&

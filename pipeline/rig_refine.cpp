@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "median.h"
 #include "nnls.h"
 #include "procrustes.h"
 #include "skinning.h"
@@ -369,9 +370,7 @@ std::vector<double> refine_rig(const Vertices& V, const Skeleton& skeleton, Skin
           residual[t] =
               std::sqrt((x - fit_targets[t]).squaredNorm() / std::max<Eigen::Index>(1, x.rows()));
         });
-        std::vector<double> sorted = residual;
-        std::nth_element(sorted.begin(), sorted.begin() + T / 2, sorted.end());
-        const double limit = options.outlier_frame_ratio * sorted[T / 2];
+        const double limit = options.outlier_frame_ratio * median_of(residual);
         for (int t = 0; t < T; ++t)
           if (residual[t] > limit && limit > 0) frame_weight[t] = std::pow(limit / residual[t], 2);
       }

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <limits>
 
+#include "median.h"
+
 namespace bsc {
 
 double placement_jump(const FrameResult& a, const FrameResult& b) {
@@ -48,9 +50,8 @@ std::vector<int> recover_failed_frames(const SourceResult& source,
   }
   if (costs.empty()) return {};
   // The sequence's typical alignment: a frame's own neighbour may align unusually well.
-  std::nth_element(costs.begin(), costs.begin() + costs.size() / 2, costs.end());
   const double accept =
-      temporal.recovery_cost_ratio * costs[costs.size() / 2] + temporal.cost_margin;
+      temporal.recovery_cost_ratio * median_of(std::move(costs)) + temporal.cost_margin;
   auto try_from = [&](int k, int neighbour) {
     cancel.throw_if_cancelled();
     auto tracked = track_frame(source, *frames[neighbour], *frames[k], options, cancel);

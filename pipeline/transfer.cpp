@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "median.h"
 #include "procrustes.h"
 
 namespace bsc {
@@ -20,14 +21,11 @@ std::vector<int> robust_inliers(const Vertices& points, double outlier_factor) {
   std::vector<double> column(n);
   for (int k = 0; k < 3; ++k) {
     for (Eigen::Index i = 0; i < n; ++i) column[i] = points(i, k);
-    std::nth_element(column.begin(), column.begin() + n / 2, column.end());
-    median[k] = column[n / 2];
+    median[k] = median_of(column);
   }
   std::vector<double> distance(n);
   for (Eigen::Index i = 0; i < n; ++i) distance[i] = (points.row(i).transpose() - median).norm();
-  std::vector<double> sorted = distance;
-  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-  const double limit = outlier_factor * std::max(sorted[n / 2], 1e-12);
+  const double limit = outlier_factor * std::max(median_of(distance), 1e-12);
   std::vector<int> inliers;
   for (Eigen::Index i = 0; i < n; ++i)
     if (distance[i] <= limit) inliers.push_back(static_cast<int>(i));

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "median.h"
 #include "parallel.h"
 #include "polyline.h"
 #include "triangle_bvh.h"
@@ -37,10 +38,8 @@ VertexGroups groups_from_bone_coordinates(const Skeleton& skeleton, const Vertic
   std::vector<std::vector<double>> distances(joints);
   for (int v = 0; v < n; ++v) distances[g.vertex_joint[v]].push_back(coordinates[v].distance);
   for (int j = 0; j < joints; ++j) {
-    auto& d = distances[j];
-    if (d.empty()) continue;
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    g.joint_radius[j] = d[d.size() / 2];
+    if (distances[j].empty()) continue;
+    g.joint_radius[j] = median_of(std::move(distances[j]));
   }
   std::vector<int> degree(joints, 0);
   for (int j = 0; j < joints; ++j)
