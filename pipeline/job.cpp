@@ -166,6 +166,11 @@ std::shared_ptr<FrameResult> new_frame(int index, const std::string& file,
 
 }  // namespace
 
+int FrameResult::file_vertices() const {
+  const auto caps = quality.find("cap_vertices");
+  return mesh->num_vertices() - (caps != quality.end() ? static_cast<int>(caps->second) : 0);
+}
+
 std::shared_ptr<const Mesh> frame_mesh_for_matching(std::shared_ptr<const Mesh> mesh,
                                                     const JobOptions& options, HoleCaps* caps) {
   if (caps) *caps = {};

@@ -198,6 +198,9 @@ struct FrameResult {
   std::map<std::string, double> timings_ms;
   std::map<std::string, double> quality;
   bool ok() const { return error.empty(); }
+  // The file's vertex count: a frame matched with its holes capped has the caps' vertices
+  // after the file's (quality "cap_vertices"; frame_mesh_for_matching).
+  int file_vertices() const;
 };
 
 // Loads and validates the source and builds its skeleton, groups and weights.

@@ -59,11 +59,8 @@ nlohmann::ordered_json report_json(const SourceResult& source,
       list.push_back(e);
       continue;
     }
-    // The file's vertices: a capped frame's mesh has its caps' after them (job.h).
-    const auto caps = f->quality.find("cap_vertices");
-    e["vertices"] =
-        f->mesh->num_vertices() - (caps != f->quality.end() ? static_cast<int>(caps->second) : 0);
-    if (auto it = f->quality.find("holes_capped"); it != f->quality.end()) ++frames_capped;
+    e["vertices"] = f->file_vertices();
+    frames_capped += f->quality.count("holes_capped") > 0;
     if (f->mesh->is_point_set()) e["point_set"] = true;
     e["symmetry"] = f->symmetry;
     e["symmetry_confidence"] = f->symmetry_confidence;

@@ -359,14 +359,10 @@ void Viewer::draw_stats_panel() {
     ImGui::Text("source: %d vertices, %d faces", source_->mesh.num_vertices(),
                 source_->mesh.num_faces());
   if (shown_frame_) {
-    // A capped frame's mesh has its caps' vertices after the file's (job.h).
-    const auto& quality = shown_frame_->quality;
-    const auto holes = quality.find("holes_capped"), caps = quality.find("cap_vertices");
-    const int cap_vertices = caps != quality.end() ? static_cast<int>(caps->second) : 0;
-    if (holes != quality.end())
+    const auto holes = shown_frame_->quality.find("holes_capped");
+    if (holes != shown_frame_->quality.end())
       ImGui::Text("frame %d: %d vertices, %d caps", shown_frame_->index,
-                  shown_frame_->mesh->num_vertices() - cap_vertices,
-                  static_cast<int>(holes->second));
+                  shown_frame_->file_vertices(), static_cast<int>(holes->second));
     else
       ImGui::Text("frame %d: %d vertices%s", shown_frame_->index,
                   shown_frame_->mesh->num_vertices(),
