@@ -10,8 +10,10 @@
 #include "joint_pivots.h"
 #include "joints_inside.h"
 #include "point_set_target.h"
+#include "remesh.h"
 #include "source_skeleton.h"
 #include "stopwatch.h"
+#include "weight_interpolation.h"
 #include "winding_number.h"
 
 namespace bsc {
@@ -25,10 +27,32 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   const auto start = StageClock::now();
   if (progress) progress({"load source", 0, 1});
   LoadedMesh loaded = load_mesh(source_file, options.load);
-  source->mesh = std::move(loaded.mesh);
-  source->file_index = std::move(loaded.file_index);
   for (const auto& f : loaded.report.findings)
     if (f.severity != Severity::Info) source->notes.push_back(source_file + ": " + f.message);
+  Decimation copy;
+  bool decimated = false;
+  if (matched_decimated(loaded.mesh, options)) {
+    try {
+      copy = decimate(loaded.mesh, options.matching_vertices);
+      decimated = true;
+    } catch (const std::invalid_argument& e) {
+      source->notes.push_back(source_file + ": matched at its own resolution (" + e.what() + ")");
+    }
+  }
+  if (decimated) {
+    source->file_index.resize(copy.kept.size());
+    for (size_t i = 0; i < copy.kept.size(); ++i)
+      source->file_index[i] = loaded.file_index[copy.kept[i]];
+    source->notes.push_back(source_file + ": matched as a decimated copy of " +
+                            std::to_string(copy.mesh.num_vertices()) + " of its " +
+                            std::to_string(loaded.mesh.num_vertices()) + " vertices");
+    source->mesh = std::move(copy.mesh);
+    source->loaded_mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
+    source->loaded_mesh_nearest = std::move(copy.nearest);
+  } else {
+    source->mesh = std::move(loaded.mesh);
+    source->file_index = std::move(loaded.file_index);
+  }
   source->timings_ms["load"] = ms_since(start);
   if (progress) progress({"load source", 1, 1});
   cancel.throw_if_cancelled();
@@ -167,31 +191,63 @@ std::shared_ptr<FrameResult> new_frame(int index, const std::string& file,
 }  // namespace
 
 int FrameResult::file_vertices() const {
-  const auto caps = quality.find("cap_vertices");
-  return mesh->num_vertices() - (caps != quality.end() ? static_cast<int>(caps->second) : 0);
+  const auto count = [&](const char* key) {
+    const auto it = quality.find(key);
+    return it != quality.end() ? static_cast<int>(it->second) : 0;
+  };
+  const int decimated_from = count("decimated_from");
+  return (decimated_from > 0 ? decimated_from : mesh->num_vertices()) - count("cap_vertices");
+}
+
+bool matched_decimated(const Mesh& mesh, const JobOptions& options) {
+  return options.matching_vertices > 0 && !mesh.is_point_set() &&
+         mesh.num_vertices() > options.matching_vertices;
 }
 
 std::shared_ptr<const Mesh> frame_mesh_for_matching(std::shared_ptr<const Mesh> mesh,
-                                                    const JobOptions& options, HoleCaps* caps) {
-  if (caps) *caps = {};
-  if (!options.cap_frame_holes || !mesh || mesh->is_point_set()) return mesh;
-  FilledMesh filled = fill_holes(*mesh);
-  if (filled.holes_filled == 0) return mesh;
-  if (caps) *caps = {filled.holes_filled, filled.mesh.num_vertices() - filled.original_vertices};
-  return std::make_shared<const Mesh>(std::move(filled.mesh));
+                                                    const JobOptions& options,
+                                                    MatchingMeshChanges* changes) {
+  if (changes) *changes = {};
+  if (!mesh || mesh->is_point_set()) return mesh;
+  if (options.cap_frame_holes) {
+    FilledMesh filled = fill_holes(*mesh);
+    if (filled.holes_filled > 0) {
+      if (changes) {
+        changes->holes = filled.holes_filled;
+        changes->cap_vertices = filled.mesh.num_vertices() - filled.original_vertices;
+      }
+      mesh = std::make_shared<const Mesh>(std::move(filled.mesh));
+    }
+  }
+  if (matched_decimated(*mesh, options)) {
+    try {
+      auto copy = std::make_shared<const Mesh>(decimate(*mesh, options.matching_vertices).mesh);
+      if (changes) changes->undecimated = std::move(mesh);
+      mesh = std::move(copy);
+    } catch (const std::invalid_argument&) {
+      // A mesh OpenMesh cannot hold (loading refuses non-manifold edges, so hardly ever):
+      // matched at its own resolution.
+    }
+  }
+  return mesh;
 }
 
 namespace {
 
-void record_hole_caps(const HoleCaps& caps, FrameResult& frame) {
-  if (caps.holes == 0) return;
-  frame.quality["holes_capped"] = caps.holes;
-  frame.quality["cap_vertices"] = caps.vertices;
+void record_matching_changes(const MatchingMeshChanges& changes, FrameResult& frame) {
+  if (changes.holes > 0) {
+    frame.quality["holes_capped"] = changes.holes;
+    frame.quality["cap_vertices"] = changes.cap_vertices;
+  }
+  if (changes.undecimated) {
+    frame.quality["decimated_from"] = changes.undecimated->num_vertices();
+    frame.surface = changes.undecimated;
+  }
 }
 
 // What a frame's later results (rig rounds, repairs) keep of its first one.
-void keep_hole_caps(const FrameResult& from, FrameResult& to) {
-  for (const char* key : {"holes_capped", "cap_vertices"})
+void keep_matching_changes(const FrameResult& from, FrameResult& to) {
+  for (const char* key : {"holes_capped", "cap_vertices", "decimated_from"})
     if (auto it = from.quality.find(key); it != from.quality.end()) to.quality[key] = it->second;
 }
 
@@ -210,12 +266,12 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
                                                  std::shared_ptr<const Mesh> target,
                                                  const JobOptions& options,
                                                  const CancelToken& cancel) {
-  HoleCaps caps;
+  MatchingMeshChanges changes;
   auto frame =
       new_frame(index, file,
                 frame_mesh_for_matching(target ? std::move(target) : std::make_shared<const Mesh>(),
-                                        options, &caps));
-  record_hole_caps(caps, *frame);
+                                        options, &changes));
+  record_matching_changes(changes, *frame);
   cancel.throw_if_cancelled();
   if (!source.features || source.skeleton.size() == 0) {
     frame->error = file + ": the source has no skeleton or features to transfer";
@@ -251,14 +307,17 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
                                                const FrameResult& frame_in,
                                                const JobOptions& options,
                                                const CancelToken& cancel) {
-  // A frame straight from its file (between keyframes) has its holes capped here; one
-  // from process_frame has them already.
-  HoleCaps caps;
-  auto frame = new_frame(frame_in.index, frame_in.file,
-                         frame_mesh_for_matching(frame_in.mesh, options, &caps));
+  // A frame straight from its file (between keyframes) has its holes capped and is
+  // decimated here; one from process_frame is so already (a decimation may stop above
+  // matching_vertices, and must not run again).
+  MatchingMeshChanges changes;
+  const bool decimated = frame_in.quality.count("decimated_from") > 0;
+  auto frame = new_frame(
+      frame_in.index, frame_in.file,
+      decimated ? frame_in.mesh : frame_mesh_for_matching(frame_in.mesh, options, &changes));
   frame->surface = frame_in.surface;
-  keep_hole_caps(frame_in, *frame);
-  record_hole_caps(caps, *frame);
+  keep_matching_changes(frame_in, *frame);
+  record_matching_changes(changes, *frame);
   try {
     const auto start = StageClock::now();
     const bool point_set = frame->mesh->is_point_set();
@@ -495,6 +554,11 @@ Rig rig_with_rounds(const SourceResult& source,
     if (progress) progress({"rig", 1, 1});
   }
   if (fit_history) *fit_history = history;
+  if (source.loaded_mesh) {
+    rig.weights = interpolate_weights(source.loaded_mesh->V, source.mesh,
+                                      source.loaded_mesh_nearest, rig.weights);
+    rig.bind_mesh = *source.loaded_mesh;
+  }
   return rig;
 }
 

@@ -43,6 +43,13 @@ struct JobOptions {
   // capped (hole_filling.h); FrameResult::mesh is the capped mesh, whose first vertices
   // are the file's. Off: the holes are left open.
   bool cap_frame_holes = true;
+  // Meshes with more vertices than this, the source and frame meshes alike, are matched as
+  // decimated copies of about this many vertices (remesh.h decimate, after any capping):
+  // skeleton, correspondence, rig fit and rounds all run on the copies, and the finished
+  // rig (rig_with_rounds) is bound to the source as loaded, its weights interpolated from
+  // the copy's (weight_interpolation.h). Point-set frames are matched as they are. 0: every
+  // mesh at its own resolution.
+  int matching_vertices = 0;
   CorrespondenceOptions correspondence;
   TransferOptions transfer;
   SkinningOptions skinning;
@@ -150,6 +157,11 @@ struct SourceResult {
   std::string file;
   Mesh mesh;
   std::vector<int> file_index;    // mesh vertex -> vertex in the file
+  // When the source is matched as a decimated copy (JobOptions::matching_vertices), `mesh`
+  // is the copy and this the mesh as loaded, which the finished rig is bound to, with its
+  // vertices' nearest vertex of the copy (remesh.h Decimation::nearest); else null, empty.
+  std::shared_ptr<const Mesh> loaded_mesh;
+  std::vector<int> loaded_mesh_nearest;
   Skeleton skeleton;              // empty until the skeleton stage has run
   std::vector<int> vertex_joint;  // each vertex's joint (the joint-to-surface map)
   // Per joint, the "core" vertices whose centroid is the joint: a ring around the limb at
@@ -180,7 +192,8 @@ struct FrameResult {
   // by the frame's successive results (rig rounds, repairs), which only read it.
   std::shared_ptr<const Mesh> mesh = std::make_shared<const Mesh>();
   // A point-set target's surface: the points with the mesh reconstructed from their
-  // one-rings (for closest-point fits and inside tests); null for a mesh target.
+  // one-rings (for closest-point fits and inside tests); for a mesh matched as a decimated
+  // copy (JobOptions::matching_vertices), the mesh before; null for other mesh targets.
   std::shared_ptr<const Mesh> surface;
   // What closest-point fits and inside tests measure against: `surface`, else the mesh.
   const Mesh& surface_or_mesh() const { return surface ? *surface : *mesh; }
@@ -199,7 +212,8 @@ struct FrameResult {
   std::map<std::string, double> quality;
   bool ok() const { return error.empty(); }
   // The file's vertex count: a frame matched with its holes capped has the caps' vertices
-  // after the file's (quality "cap_vertices"; frame_mesh_for_matching).
+  // after the file's (quality "cap_vertices"), one matched as a decimated copy records the
+  // count before (quality "decimated_from"; frame_mesh_for_matching).
   int file_vertices() const;
 };
 
@@ -210,15 +224,22 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
                                                    const ProgressCallback& progress = {});
 
 // `mesh` with its holes capped when `options.cap_frame_holes` asks for it and it has any
-// (hole_filling.h); else `mesh` itself. `caps`, when given, receives how many holes were
-// capped and how many vertices the caps added (after the file's own).
-struct HoleCaps {
+// (hole_filling.h), then decimated when it has more than `options.matching_vertices`;
+// else `mesh` itself. `changes`, when given, receives how many holes were capped, how
+// many vertices the caps added (after the file's own) and, when decimated, the mesh before
+// (capped), which the frame's closest-point fits and inside tests then measure against
+// (FrameResult::surface).
+struct MatchingMeshChanges {
   int holes = 0;
-  int vertices = 0;
+  int cap_vertices = 0;
+  std::shared_ptr<const Mesh> undecimated;  // null: not decimated
 };
 std::shared_ptr<const Mesh> frame_mesh_for_matching(std::shared_ptr<const Mesh> mesh,
                                                     const JobOptions& options,
-                                                    HoleCaps* caps = nullptr);
+                                                    MatchingMeshChanges* changes = nullptr);
+
+// Whether `mesh` (not a point set) is matched as a decimated copy under `options`.
+bool matched_decimated(const Mesh& mesh, const JobOptions& options);
 
 // Correspondence, transfer and bone transforms of one target, a mesh or a point set (no
 // faces). Never throws for a bad frame: the problem goes into FrameResult::error.
@@ -275,7 +296,9 @@ std::vector<std::shared_ptr<const FrameResult>> register_frames_to_rig(
 // `frames` ends as the frames the returned rig was assembled from. Progress: a "rig" stage per
 // assembly and the rounds' "rig registration". *fit_history gets the returned rig's fit;
 // *timings_ms the first assembly's stages, then each round's prefixed "rig round N: " (its
-// registration as "rig round N: registration"). A round from the second on that does not
+// registration as "rig round N: registration"). The rig returned is bound to the source as
+// loaded (SourceResult::loaded_mesh, when the source was matched decimated: the rounds' rigs
+// are the copy's). A round from the second on that does not
 // bring rig and maps closer (JobOptions::rig_rounds) is undone, and no further round runs.
 struct RigRoundsSummary {
   int rounds_run = 0;            // rounds made, including one undone

@@ -40,8 +40,10 @@ nlohmann::ordered_json report_json(const SourceResult& source,
   }
   auto& s = r["source"];
   s["file"] = source.file;
-  s["vertices"] = source.mesh.num_vertices();
-  s["faces"] = source.mesh.num_faces();
+  const Mesh& bound = source.loaded_mesh ? *source.loaded_mesh : source.mesh;
+  s["vertices"] = bound.num_vertices();
+  s["faces"] = bound.num_faces();
+  if (source.loaded_mesh) s["matched_as_vertices"] = source.mesh.num_vertices();
   s["joints"] = source.skeleton.size();
   s["timings_ms"] = source.timings_ms;
   s["notes"] = source.notes;

@@ -56,7 +56,7 @@ foreach(source ${BSC_TEST_SOURCES})
   if(name MATCHES "faults" OR name STREQUAL "test_bad_input_shapes" OR name STREQUAL "test_bad_input_viewer"
      OR name STREQUAL "test_point_set_rig" OR name STREQUAL "test_rig_rounds"
      OR name STREQUAL "test_keyframes" OR name STREQUAL "test_remeshed_frames"
-     OR name STREQUAL "test_holed_frames")
+     OR name STREQUAL "test_holed_frames" OR name STREQUAL "test_matching_resolution")
     set(group test_slow)
   elseif(name STREQUAL "test_gltf_clients")
     set(group test_gltf_clients)

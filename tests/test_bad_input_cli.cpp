@@ -98,6 +98,20 @@ TEST(BadInputCli, RigRefusesABadSource) {
   }
 }
 
+// A matching copy too coarse to hold a body, or no count at all, is a usage error.
+TEST(BadInputCli, RigRefusesAMatchingResolutionThatIsNoCount) {
+  test::TempDir dir;
+  const std::string good = good_mesh().string();
+  for (const char* bad : {"10", "499", "-1", "x", "5e3", "99999999999999999999"}) {
+    const auto r = test::run_bsc({"rig", "--quiet", "--source", good, "--frames", good, "--out",
+                                  (dir / "rig").string(), "--match-vertices", bad},
+                                 60);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_TRUE(test::contains_text(r.err, "--match-vertices")) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "rig")) << bad;
+  }
+}
+
 TEST(BadInputCli, MalformedSourceSkeletonFilesAreRefused) {
   test::TempDir dir;
   const std::string good = good_mesh().string();

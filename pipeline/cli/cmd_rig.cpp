@@ -1,5 +1,6 @@
 // bsc rig: the main job. Source skeleton, correspondence to every frame, transferred
 // skeletons, rig; writes skeletons.json, report.json and rig.glb to --out.
+#include <charconv>
 #include <iostream>
 
 #include "cli_support.h"
@@ -28,6 +29,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
     int rig_rounds = JobOptions{}.rig_rounds;
     int helper_bones = JobOptions{}.helper_bones.per_region;
     int keyframes = JobOptions{}.keyframe_stride;
+    int match_vertices = JobOptions{}.matching_vertices;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("--source", o->source, "Source pose mesh (the skeleton is extracted from it)")
@@ -76,6 +78,21 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
                   "between keyframes far apart in pose, is found on its own; 0 or 1: every "
                   "frame on its own)")
       ->check(CLI::Range(0, 100));
+  cmd->add_option("--match-vertices", o->match_vertices,
+                  "Match meshes with more vertices than N (source and frames) as decimated copies "
+                  "of about N vertices, and bind the rig to the full source (its weights "
+                  "interpolated): faster on large meshes, at some accuracy (0: every mesh at "
+                  "its own resolution)")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            long long n = -1;
+            const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), n);
+            const bool whole = error == std::errc() && end == value.data() + value.size();
+            return whole && (n == 0 || (n >= 500 && n <= 100000000))
+                       ? ""
+                       : "0 or a count of at least 500 (a coarser copy loses the limbs)";
+          },
+          "0 or >= 500"));
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
@@ -89,6 +106,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       options.rig_rounds = o->rig_rounds;
       options.helper_bones.per_region = o->helper_bones;
       options.keyframe_stride = o->keyframes;
+      options.matching_vertices = o->match_vertices;
       options.joint_pivots = o->joint_pivots == "never"    ? JobOptions::JointPivots::Never
                              : o->joint_pivots == "always" ? JobOptions::JointPivots::Always
                                                            : JobOptions::JointPivots::Extracted;

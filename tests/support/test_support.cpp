@@ -280,10 +280,12 @@ Mesh cut_hole(const Mesh& mesh, const Eigen::Vector3d& centre, double radius) {
 nlohmann::json rig_and_evaluate(const std::filesystem::path& source,
                                 const std::filesystem::path& frames,
                                 const std::filesystem::path& truth,
-                                const std::filesystem::path& out) {
-  const auto r = run_bsc({"rig", "--quiet", "--source", source.string(), "--frames",
-                          frames.string(), "--out", out.string()},
-                         600);
+                                const std::filesystem::path& out,
+                                const std::vector<std::string>& rig_options) {
+  std::vector<std::string> arguments = {"rig",      "--quiet",       "--source", source.string(),
+                                        "--frames", frames.string(), "--out",    out.string()};
+  arguments.insert(arguments.end(), rig_options.begin(), rig_options.end());
+  const auto r = run_bsc(arguments, 600);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const auto e = run_bsc({"eval-rig", out.string(), "--json", "--truth", truth.string()}, 300);
   EXPECT_EQ(e.exit_code, 0) << e.err;

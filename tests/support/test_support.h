@@ -62,7 +62,8 @@ CommandResult run_command(const std::string& command, int timeout_seconds = 600)
 nlohmann::json rig_and_evaluate(const std::filesystem::path& source,
                                 const std::filesystem::path& frames,
                                 const std::filesystem::path& truth,
-                                const std::filesystem::path& out);
+                                const std::filesystem::path& out,
+                                const std::vector<std::string>& rig_options = {});
 std::string shell_quote(const std::string& s);  // one word for sh, whatever s holds
 
 void write_text(const std::filesystem::path& path, const std::string& text);

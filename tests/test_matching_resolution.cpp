@@ -1,0 +1,77 @@
+// Large meshes matched as decimated copies (JobOptions::matching_vertices, `bsc rig
+// --match-vertices`): the bundled walk's frames Loop-subdivided once (about 9,300 vertices
+// each, every other frame) are rigged through copies of 2,400 vertices, each frame
+// decimated on its own, and the rig bound to the subdivided source. Its median frame must
+// reproduce the subdivided frames about as well as the rig found at full resolution.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "gltf_import.h"
+#include "json_file.h"
+#include "median.h"
+#include "mesh_io.h"
+#include "remesh.h"
+#include "test_support.h"
+
+namespace bsc {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The median frame: a left/right decision that differs on one frame's copy (a copy is not
+// the frame) swings that frame's figure more than the method's accuracy.
+double median_frame_rmse(const nlohmann::json& evaluation) {
+  std::vector<double> rmse =
+      evaluation["skinning_rmse_percent_per_frame"].get<std::vector<double>>();
+  return median_of(std::move(rmse));
+}
+
+TEST(MatchingResolution, DecimatedCopiesGiveTheRigOfTheFullFrames) {
+  const fs::path bundled = test::source_dir() / "assets" / "cesiumman" / "frames";
+  test::TempDir dir;
+  const fs::path fine = dir / "fine";
+  fs::create_directories(fine);
+  int fine_vertices = 0;
+  for (int k = 0; k < 24; k += 2) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%03d.obj", k);
+    const Mesh subdivided = loop_subdivide(load_mesh(bundled / name).mesh, 1);
+    fine_vertices = subdivided.num_vertices();
+    write_obj(fine / name, subdivided);
+  }
+  ASSERT_GT(fine_vertices, 9000);
+  const fs::path source = fine / "frame_000.obj";
+  const auto full = test::rig_and_evaluate(source, fine, fine, dir / "rig_full");
+  const auto matched =
+      test::rig_and_evaluate(source, fine, fine, dir / "rig_matched", {"--match-vertices", "2400"});
+  const double median_full = median_frame_rmse(full), median_matched = median_frame_rmse(matched);
+  std::cout << "[ info ] skinning RMSE of the median frame (% of the diagonal): at full "
+               "resolution "
+            << median_full << ", through 2,400-vertex copies " << median_matched
+            << " (whole sequences " << full["skinning_rmse_percent_of_diagonal"] << ", "
+            << matched["skinning_rmse_percent_of_diagonal"] << ")\n";
+  EXPECT_EQ(matched["frames"].get<int>(), 12);
+  EXPECT_LT(median_matched, 2.0 * median_full + 0.1);
+  // The source frame is its own copy: the rig bound to the full source reproduces it.
+  EXPECT_LT(matched["skinning_rmse_percent_per_frame"][0].get<double>(), 0.05);
+  EXPECT_GE(matched["inside_rate"].get<double>(), 0.98);
+
+  // The rig is bound to the subdivided source, vertex for vertex.
+  const Rig rig = import_rig_gltf(dir / "rig_matched" / "rig.glb");
+  EXPECT_EQ(rig.bind_mesh.num_vertices(), fine_vertices);
+  EXPECT_EQ(validate_rig(rig), "");
+  // Every frame was matched as a copy; the report keeps the files' counts.
+  const auto report = read_json_file(dir / "rig_matched" / "report.json", "report");
+  EXPECT_EQ(report["source"]["vertices"].get<int>(), fine_vertices);
+  EXPECT_NEAR(report["source"]["matched_as_vertices"].get<int>(), 2400, 10);
+  for (const auto& frame : report["frames"]) {
+    EXPECT_EQ(frame["vertices"].get<int>(), fine_vertices);
+    EXPECT_EQ(frame["quality"]["decimated_from"].get<int>(), fine_vertices);
+  }
+}
+
+}  // namespace
+}  // namespace bsc
