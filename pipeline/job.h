@@ -50,6 +50,9 @@ struct JobOptions {
   // the copy's (weight_interpolation.h). Point-set frames are matched as they are. 0: every
   // mesh at its own resolution.
   int matching_vertices = 0;
+  // The least matching_vertices other than 0 the drivers accept: a coarser copy of a body
+  // loses its hands and feet.
+  static constexpr int kMinMatchingVertices = 500;
   CorrespondenceOptions correspondence;
   TransferOptions transfer;
   SkinningOptions skinning;

@@ -58,6 +58,9 @@ TEST(ViewerCli, BadInputExitsTwoWithAMessage) {
   EXPECT_EQ(run_viewer({"--headless", "--bench", "2", "--size", "12by12"}).exit_code, 2);
   EXPECT_EQ(run_viewer({"--headless", "--script", "fly 3"}).exit_code, 2);
   EXPECT_EQ(run_viewer({"--headless", "--bench", "2", "--frame", "999"}).exit_code, 2);
+  for (const char* count : {"20", "x", "-5"})
+    EXPECT_EQ(run_viewer({"--headless", "--bench", "2", "--match-vertices", count}).exit_code, 2)
+        << count;
   r = run_viewer(
       {"--headless", "--screenshot", "/no/such/dir/x.png", "--no-ui", "--size", "64x64"});
   EXPECT_EQ(r.exit_code, 2) << r.err;

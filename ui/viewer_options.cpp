@@ -24,6 +24,18 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
   app.add_flag("--as-points", o.as_points, "Read the frames as point sets (their faces dropped)");
   app.add_flag("--open-holes", o.open_holes,
                "Match frame meshes with holes as they are (default: with their holes capped)");
+  app.add_option("--match-vertices", o.match_vertices,
+                 "Match meshes with more vertices than N as decimated copies of about N (shown "
+                 "as the copies; 0: every mesh at its own resolution)")
+      ->check(CLI::Range(0LL, kMaxFileVertices))
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            return std::stoll(value) == 0 || std::stoll(value) >= JobOptions::kMinMatchingVertices
+                       ? std::string()
+                       : "0 or a count of at least " +
+                             std::to_string(JobOptions::kMinMatchingVertices);
+          },
+          "0 or >= " + std::to_string(JobOptions::kMinMatchingVertices)));
   app.add_flag("--headless", o.headless, "No window: render off-screen (EGL, else OSMesa)");
   app.add_option("--headless-api", o.headless_api, "Force the headless OpenGL: auto, egl, osmesa")
       ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
@@ -108,6 +120,7 @@ RunRequest resolve_run_request(const ViewerOptions& o, const std::string& execut
   request.job.threads = o.threads;
   request.job.frames_as_points = o.as_points;
   request.job.cap_frame_holes = !o.open_holes;
+  request.job.matching_vertices = o.match_vertices;
   request.job.source_skeleton_file = o.skeleton;
   request.first_frame = o.frame;
   return request;

@@ -169,6 +169,18 @@ void Viewer::draw_pipeline_panel() {
   rerun |= ImGui::Checkbox("repair faces", &request_.job.load.repair);
   ImGui::SameLine();
   rerun |= ImGui::Checkbox("largest component", &request_.job.load.keep_largest_component);
+  ImGui::SetNextItemWidth(90.0f);
+  int match_vertices = request_.job.matching_vertices;
+  if (ImGui::InputInt("match vertices", &match_vertices, 0, 0,
+                      ImGuiInputTextFlags_EnterReturnsTrue)) {
+    // 0 (off) or a copy fine enough to keep the hands and feet.
+    request_.job.matching_vertices =
+        match_vertices <= 0 ? 0 : std::max(match_vertices, JobOptions::kMinMatchingVertices);
+    rerun = true;
+  }
+  help_marker(
+      "Meshes with more vertices are matched (and shown) as decimated copies of about this "
+      "many; the exported rig is bound to the full source. 0: full resolution. Enter applies.");
   ImGui::TextDisabled("Frame options (re-run frames only)");
   rerun |= ImGui::Checkbox("point-set targets", &request_.frame_load.allow_point_set);
   ImGui::SameLine();
@@ -355,7 +367,10 @@ void Viewer::draw_stats_panel() {
         ("frame time, max " + std::to_string(static_cast<int>(std::ceil(worst))) + " ms").c_str(),
         0.0f, std::max(worst, 16.7f), ImVec2(-1, 48));
   }
-  if (source_)
+  if (source_ && source_->loaded_mesh)
+    ImGui::Text("source: %d -> %d vertices", source_->loaded_mesh->num_vertices(),
+                source_->mesh.num_vertices());
+  else if (source_)
     ImGui::Text("source: %d vertices, %d faces", source_->mesh.num_vertices(),
                 source_->mesh.num_faces());
   if (shown_frame_) {
@@ -363,6 +378,9 @@ void Viewer::draw_stats_panel() {
     if (holes != shown_frame_->quality.end())
       ImGui::Text("frame %d: %d vertices, %d caps", shown_frame_->index,
                   shown_frame_->file_vertices(), static_cast<int>(holes->second));
+    else if (shown_frame_->quality.count("decimated_from"))
+      ImGui::Text("frame %d: %d -> %d vertices", shown_frame_->index, shown_frame_->file_vertices(),
+                  shown_frame_->mesh->num_vertices());
     else
       ImGui::Text("frame %d: %d vertices%s", shown_frame_->index,
                   shown_frame_->mesh->num_vertices(),

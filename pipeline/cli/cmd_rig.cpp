@@ -88,7 +88,8 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
             long long n = -1;
             const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), n);
             const bool whole = error == std::errc() && end == value.data() + value.size();
-            return whole && (n == 0 || (n >= 500 && n <= 100000000))
+            return whole && (n == 0 ||
+                             (n >= JobOptions::kMinMatchingVertices && n <= kMaxFileVertices))
                        ? ""
                        : "0 or a count of at least 500 (a coarser copy loses the limbs)";
           },
