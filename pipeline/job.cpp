@@ -35,7 +35,7 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
     try {
       copy = decimate(loaded.mesh, options.matching_vertices);
       decimated = true;
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::exception& e) {
       source->notes.push_back(source_file + ": matched at its own resolution (" + e.what() + ")");
     }
   }
@@ -224,9 +224,9 @@ std::shared_ptr<const Mesh> frame_mesh_for_matching(std::shared_ptr<const Mesh> 
       auto copy = std::make_shared<const Mesh>(decimate(*mesh, options.matching_vertices).mesh);
       if (changes) changes->undecimated = std::move(mesh);
       mesh = std::move(copy);
-    } catch (const std::invalid_argument&) {
-      // A mesh OpenMesh cannot hold (loading refuses non-manifold edges, so hardly ever):
-      // matched at its own resolution.
+    } catch (const std::exception&) {
+      // A mesh OpenMesh cannot hold or decimate (loading refuses non-manifold edges, so
+      // hardly ever): matched at its own resolution.
     }
   }
   return mesh;

@@ -191,8 +191,9 @@ struct SourceResult {
 struct FrameResult {
   int index = 0;  // position in the input sequence
   std::string file;
-  // The frame as loaded (a point set, no faces, for a point-set target), never null: shared
-  // by the frame's successive results (rig rounds, repairs), which only read it.
+  // The frame as matched (frame_mesh_for_matching: as loaded, capped or decimated; a point
+  // set, no faces, for a point-set target), never null: shared by the frame's successive
+  // results (rig rounds, repairs), which only read it.
   std::shared_ptr<const Mesh> mesh = std::make_shared<const Mesh>();
   // A point-set target's surface: the points with the mesh reconstructed from their
   // one-rings (for closest-point fits and inside tests); for a mesh matched as a decimated
