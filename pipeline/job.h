@@ -48,8 +48,15 @@ struct JobOptions {
   // skeleton, correspondence, rig fit and rounds all run on the copies, and the finished
   // rig (rig_with_rounds) is bound to the source as loaded, its weights interpolated from
   // the copy's (weight_interpolation.h). Point-set frames are matched as they are. 0: every
-  // mesh at its own resolution.
-  int matching_vertices = 0;
+  // mesh at its own resolution. The default leaves meshes of the size the method was tuned
+  // on alone (crane 10k, SCAPE 12.5k) and caps the cost of larger ones: the crane
+  // Loop-subdivided to 40k vertices, 175 frames, skinning RMSE / CV max / wall / peak: at
+  // full resolution 1.173 % / 4.4 % / 399 s / 2.19 GB; through 16k copies 1.146 % / 3.5 % /
+  // 269 s / 1.59 GB; through 5k copies 1.147 % / 0.9 % / 177 s / 1.16 GB. Coarser copies
+  // of smaller meshes are less stable: the bundled walk subdivided to 9.3k vertices swaps
+  // two of its 12 frames' left and right through 2.4k and 5k copies (none at full
+  // resolution, 3k or 4k).
+  int matching_vertices = 16000;
   // The least matching_vertices other than 0 the drivers accept: a coarser copy of a body
   // loses its hands and feet.
   static constexpr int kMinMatchingVertices = 500;

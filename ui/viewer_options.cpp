@@ -26,7 +26,9 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
                "Match frame meshes with holes as they are (default: with their holes capped)");
   app.add_option("--match-vertices", o.match_vertices,
                  "Match meshes with more vertices than N as decimated copies of about N (shown "
-                 "as the copies; 0: every mesh at its own resolution)")
+                 "as the copies; default " +
+                     std::to_string(JobOptions{}.matching_vertices) +
+                     "; 0: every mesh at its own resolution)")
       ->check(CLI::Range(0LL, kMaxFileVertices))
       ->check(CLI::Validator(
           [](std::string& value) {

@@ -14,7 +14,7 @@ struct ViewerOptions {
   int threads = 0;                  // frame workers; 0: every core but one
   bool as_points = false;           // frames read as point sets (faces dropped)
   bool open_holes = false;          // frame meshes matched with their holes left open
-  int match_vertices = 0;           // JobOptions::matching_vertices (0: full resolution)
+  int match_vertices = JobOptions{}.matching_vertices;  // 0: full resolution
   bool headless = false;
   std::string headless_api = "auto";  // auto | egl | osmesa
   int frame = 0;                      // frame shown first (and in --screenshot)

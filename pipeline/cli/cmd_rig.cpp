@@ -81,8 +81,9 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--match-vertices", o->match_vertices,
                   "Match meshes with more vertices than N (source and frames) as decimated copies "
                   "of about N vertices, and bind the rig to the full source (its weights "
-                  "interpolated): faster on large meshes, at some accuracy (0: every mesh at "
-                  "its own resolution)")
+                  "interpolated): faster on large meshes (default " +
+                      std::to_string(JobOptions{}.matching_vertices) +
+                      "; 0: every mesh at its own resolution)")
       ->check(CLI::Validator(
           [](std::string& value) -> std::string {
             long long n = -1;
