@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "skinning.h"
+#include "topology.h"
 
 namespace bsc {
 
@@ -44,14 +45,7 @@ SkinWeights interpolate_weights(const Vertices& V, const Mesh& coarse,
   const int n = static_cast<int>(V.rows()), m = coarse.num_vertices();
   if (static_cast<int>(nearest.size()) != n || coarse_weights.num_vertices() != m)
     throw std::invalid_argument("interpolate_weights: sizes do not match");
-  // Coarse vertex -> its triangles.
-  std::vector<int> offsets(m + 1, 0), faces(3 * coarse.num_faces());
-  for (int f = 0; f < coarse.num_faces(); ++f)
-    for (int k = 0; k < 3; ++k) ++offsets[coarse.F(f, k) + 1];
-  for (int v = 0; v < m; ++v) offsets[v + 1] += offsets[v];
-  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-  for (int f = 0; f < coarse.num_faces(); ++f)
-    for (int k = 0; k < 3; ++k) faces[fill[coarse.F(f, k)]++] = f;
+  const VertexAdjacency faces = vertex_faces(m, coarse.F);
 
   SkinWeights out;
   out.joints = Eigen::Matrix<int, Eigen::Dynamic, kMaxInfluences>::Zero(n, kMaxInfluences);
@@ -67,8 +61,8 @@ SkinWeights interpolate_weights(const Vertices& V, const Mesh& coarse,
     double best = std::numeric_limits<double>::infinity();
     int best_face = -1;
     Eigen::Vector3d best_bary;
-    for (int i = offsets[c]; i < offsets[c + 1]; ++i) {
-      const int f = faces[i];
+    for (int i = faces.offsets[c]; i < faces.offsets[c + 1]; ++i) {
+      const int f = faces.neighbors[i];
       const Eigen::Vector3d a = coarse.V.row(coarse.F(f, 0)).transpose(),
                             b = coarse.V.row(coarse.F(f, 1)).transpose(),
                             q = coarse.V.row(coarse.F(f, 2)).transpose();

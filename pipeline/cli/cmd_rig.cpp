@@ -91,10 +91,12 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
             const bool whole = error == std::errc() && end == value.data() + value.size();
             return whole && (n == 0 ||
                              (n >= JobOptions::kMinMatchingVertices && n <= kMaxFileVertices))
-                       ? ""
-                       : "0 or a count of at least 500 (a coarser copy loses the limbs)";
+                       ? std::string()
+                       : "0 or a count of at least " +
+                             std::to_string(JobOptions::kMinMatchingVertices) +
+                             " (a coarser copy loses the limbs)";
           },
-          "0 or >= 500"));
+          "0 or >= " + std::to_string(JobOptions::kMinMatchingVertices)));
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->callback([&run, o] {
     run = [o] {
