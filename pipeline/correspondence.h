@@ -65,9 +65,14 @@ struct CorrespondenceOptions {
   // trial (from the start, so the chosen trial is the one an unscreened run makes; 0 or a
   // count not below hypothesis_iterations: no screening). Measured on 34 crane frames (every
   // fifth): after 3, 5 and 8 steps the best hypothesis was already the one the 15 steps
-  // choose in every frame, the nearest rival at least 1.19 / 1.12 / 1.12 times worse.
+  // choose in every frame, the nearest rival at least 1.19 / 1.12 / 1.12 times worse. But
+  // on coarser, less regular meshes 5 steps can rank them the other way round: the bundled
+  // walk subdivided and matched as 5,000-vertex copies (every other frame) screened the
+  // right labelling out at 1.44x the mirror's cost in 2 of 12 frames (skinning RMSE 5.35 %,
+  // 0.74 % with 1.5; 6,000-vertex copies 3.30 -> 1.02 %). On the crane 1.5 runs the whole
+  // trial for 361 of 599 shortlisted hypotheses against 171, for the same decisions.
   int hypothesis_screen_iterations = 5;
-  double hypothesis_screen_ratio = 1.1;
+  double hypothesis_screen_ratio = 1.5;
   // Start the registration from a min-cost-flow map of the embedding instead of the
   // chosen hypothesis's nearest map (measured on 11 crane frames: mean error 0.0183 vs
   // 0.0185 without it, for 0.2 s more per frame).

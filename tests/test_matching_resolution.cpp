@@ -2,7 +2,8 @@
 // --match-vertices`): the bundled walk's frames Loop-subdivided once (about 9,300 vertices
 // each, every other frame) are rigged through copies of 2,400 vertices, each frame
 // decimated on its own, and the rig bound to the subdivided source. Its median frame must
-// reproduce the subdivided frames about as well as the rig found at full resolution.
+// reproduce the subdivided frames about as well as the rig found at full resolution; through
+// copies of 5,000 vertices every frame must (the left/right choice holds on each copy).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -58,6 +59,19 @@ TEST(MatchingResolution, DecimatedCopiesGiveTheRigOfTheFullFrames) {
   // The source frame is its own copy: the rig bound to the full source reproduces it.
   EXPECT_LT(matched["skinning_rmse_percent_per_frame"][0].get<double>(), 0.05);
   EXPECT_GE(matched["inside_rate"].get<double>(), 0.98);
+
+  // At 5,000 vertices a screening of the left/right hypotheses by too few registration
+  // steps took the mirror in 2 of the 12 frames (whole-sequence RMSE 5.35 %, worst frame
+  // 16.7 %, against 0.84 % at full resolution): no frame may fail.
+  const auto finer = test::rig_and_evaluate(source, fine, fine, dir / "rig_matched_5000",
+                                            {"--match-vertices", "5000"});
+  std::cout << "[ info ] through 5,000-vertex copies: whole sequence "
+            << finer["skinning_rmse_percent_of_diagonal"] << ", worst frame "
+            << finer["skinning_rmse_worst_frame_percent"] << "\n";
+  EXPECT_LT(finer["skinning_rmse_percent_of_diagonal"].get<double>(),
+            1.5 * full["skinning_rmse_percent_of_diagonal"].get<double>() + 0.1);
+  EXPECT_LT(finer["skinning_rmse_worst_frame_percent"].get<double>(),
+            1.5 * full["skinning_rmse_worst_frame_percent"].get<double>() + 0.1);
 
   // The rig is bound to the subdivided source, vertex for vertex.
   const Rig rig = import_rig_gltf(dir / "rig_matched" / "rig.glb");
