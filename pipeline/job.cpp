@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <numeric>
+#include <optional>
 
 #include "bone_transforms.h"
 #include "errors.h"
@@ -29,11 +31,30 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   LoadedMesh loaded = load_mesh(source_file, options.load);
   for (const auto& f : loaded.report.findings)
     if (f.severity != Severity::Info) source->notes.push_back(source_file + ": " + f.message);
+  // A source with holes is matched (skeleton, weights, features) as that mesh with its
+  // holes capped, as frames are, and bound to the file's mesh at the end: its caps'
+  // vertices come after the file's, so each file vertex keeps its own weights.
+  const int file_vertices = loaded.mesh.num_vertices();
+  std::optional<Mesh> capped;
+  if (options.cap_holes) {
+    FilledMesh filled = fill_holes(loaded.mesh);
+    if (filled.holes_filled > 0) {
+      source->holes_capped = filled.holes_filled;
+      source->cap_vertices = filled.mesh.num_vertices() - file_vertices;
+      source->notes.push_back(source_file + ": matched with its " +
+                              std::to_string(filled.holes_filled) + " holes capped (" +
+                              std::to_string(source->cap_vertices) + " vertices)");
+      capped = std::move(filled.mesh);
+    }
+  }
+  const Mesh& matched = capped ? *capped : loaded.mesh;
+  // The matched mesh's vertex -> the file's (-1: a cap's).
+  auto file_vertex = [&](int v) { return v < file_vertices ? loaded.file_index[v] : -1; };
   Decimation copy;
   bool decimated = false;
-  if (matched_decimated(loaded.mesh, options)) {
+  if (matched_decimated(matched, options)) {
     try {
-      copy = decimate(loaded.mesh, options.matching_vertices);
+      copy = decimate(matched, options.matching_vertices);
       decimated = true;
     } catch (const std::exception& e) {
       source->notes.push_back(source_file + ": matched at its own resolution (" + e.what() + ")");
@@ -41,18 +62,25 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   }
   if (decimated) {
     source->file_index.resize(copy.kept.size());
-    for (size_t i = 0; i < copy.kept.size(); ++i)
-      source->file_index[i] = loaded.file_index[copy.kept[i]];
+    for (size_t i = 0; i < copy.kept.size(); ++i) source->file_index[i] = file_vertex(copy.kept[i]);
     source->notes.push_back(source_file + ": matched as a decimated copy of " +
                             std::to_string(copy.mesh.num_vertices()) + " of its " +
-                            std::to_string(loaded.mesh.num_vertices()) + " vertices");
+                            std::to_string(file_vertices) + " vertices");
     source->mesh = std::move(copy.mesh);
-    source->loaded_mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
+    copy.nearest.resize(file_vertices);  // the caps' vertices are not bound
     source->loaded_mesh_nearest = std::move(copy.nearest);
+  } else if (capped) {
+    source->file_index.resize(capped->num_vertices());
+    for (int v = 0; v < capped->num_vertices(); ++v) source->file_index[v] = file_vertex(v);
+    source->mesh = std::move(*capped);
+    source->loaded_mesh_nearest.resize(file_vertices);
+    std::iota(source->loaded_mesh_nearest.begin(), source->loaded_mesh_nearest.end(), 0);
   } else {
     source->mesh = std::move(loaded.mesh);
     source->file_index = std::move(loaded.file_index);
   }
+  if (decimated || capped)
+    source->loaded_mesh = std::make_shared<const Mesh>(std::move(loaded.mesh));
   source->timings_ms["load"] = ms_since(start);
   if (progress) progress({"load source", 1, 1});
   cancel.throw_if_cancelled();
@@ -209,7 +237,7 @@ std::shared_ptr<const Mesh> frame_mesh_for_matching(std::shared_ptr<const Mesh> 
                                                     MatchingMeshChanges* changes) {
   if (changes) *changes = {};
   if (!mesh || mesh->is_point_set()) return mesh;
-  if (options.cap_frame_holes) {
+  if (options.cap_holes) {
     FilledMesh filled = fill_holes(*mesh);
     if (filled.holes_filled > 0) {
       if (changes) {

@@ -41,8 +41,9 @@ struct JobOptions {
   bool frames_as_points = false;
   // A frame mesh with holes is matched, registered and fitted as that mesh with its holes
   // capped (hole_filling.h); FrameResult::mesh is the capped mesh, whose first vertices
-  // are the file's. Off: the holes are left open.
-  bool cap_frame_holes = true;
+  // are the file's. A holed source is matched capped too (SourceResult::loaded_mesh).
+  // Off: the holes are left open.
+  bool cap_holes = true;
   // Meshes with more vertices than this, the source and frame meshes alike, are matched as
   // decimated copies of about this many vertices (remesh.h decimate, after any capping):
   // skeleton, correspondence, rig fit and rounds all run on the copies, and the finished
@@ -167,11 +168,15 @@ struct SourceResult {
   std::string file;
   Mesh mesh;
   std::vector<int> file_index;    // mesh vertex -> vertex in the file
-  // When the source is matched as a decimated copy (JobOptions::matching_vertices), `mesh`
-  // is the copy and this the mesh as loaded, which the finished rig is bound to, with its
-  // vertices' nearest vertex of the copy (remesh.h Decimation::nearest); else null, empty.
+  // When the source is matched as another mesh than its file's (its holes capped,
+  // JobOptions::cap_holes, or a decimated copy, JobOptions::matching_vertices),
+  // `mesh` is that one and this the mesh as loaded, which the finished rig is bound to,
+  // with its vertices' nearest vertex of `mesh` (remesh.h Decimation::nearest; a capped
+  // mesh starts with the file's vertices); else null, empty.
   std::shared_ptr<const Mesh> loaded_mesh;
   std::vector<int> loaded_mesh_nearest;
+  int holes_capped = 0;           // the source's holes capped for matching
+  int cap_vertices = 0;           // the vertices their caps added
   Skeleton skeleton;              // empty until the skeleton stage has run
   std::vector<int> vertex_joint;  // each vertex's joint (the joint-to-surface map)
   // Per joint, the "core" vertices whose centroid is the joint: a ring around the limb at
@@ -234,7 +239,7 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
                                                    const CancelToken& cancel,
                                                    const ProgressCallback& progress = {});
 
-// `mesh` with its holes capped when `options.cap_frame_holes` asks for it and it has any
+// `mesh` with its holes capped when `options.cap_holes` asks for it and it has any
 // (hole_filling.h), then decimated when it has more than `options.matching_vertices`;
 // else `mesh` itself. `changes`, when given, receives how many holes were capped, how
 // many vertices the caps added (after the file's own) and, when decimated, the mesh before

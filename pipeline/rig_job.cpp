@@ -44,6 +44,10 @@ nlohmann::ordered_json report_json(const SourceResult& source,
   s["vertices"] = bound.num_vertices();
   s["faces"] = bound.num_faces();
   if (source.loaded_mesh) s["matched_as_vertices"] = source.mesh.num_vertices();
+  if (source.holes_capped > 0) {
+    s["holes_capped"] = source.holes_capped;
+    s["cap_vertices"] = source.cap_vertices;
+  }
   s["joints"] = source.skeleton.size();
   s["timings_ms"] = source.timings_ms;
   s["notes"] = source.notes;

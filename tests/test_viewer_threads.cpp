@@ -131,6 +131,9 @@ TEST(ViewerWorker, FrameOptionsRerunFramesOnlySourceOptionsEverything) {
   RunRequest other_source = r;
   other_source.source = frames[1];
   EXPECT_TRUE(source_options_differ(r, other_source));
+  RunRequest open_holes = r;  // a holed source is capped for matching: a source option too
+  open_holes.job.cap_holes = !open_holes.job.cap_holes;
+  EXPECT_TRUE(source_options_differ(r, open_holes));
 }
 
 TEST(ViewerWorker, CancelStopsTheRunAndNothingIsPublishedAfterwards) {

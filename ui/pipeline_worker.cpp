@@ -19,7 +19,7 @@ bool same_load_options(const LoadOptions& a, const LoadOptions& b) {
 
 bool source_options_differ(const RunRequest& a, const RunRequest& b) {
   return a.source != b.source || a.job.source_skeleton_file != b.job.source_skeleton_file ||
-         a.job.matching_vertices != b.job.matching_vertices ||
+         a.job.matching_vertices != b.job.matching_vertices || a.job.cap_holes != b.job.cap_holes ||
          !same_load_options(a.job.load, b.job.load);
 }
 

@@ -23,7 +23,8 @@ int parse_viewer_options(int argc, char** argv, ViewerOptions& o) {
       ->check(CLI::Range(0, 256));
   app.add_flag("--as-points", o.as_points, "Read the frames as point sets (their faces dropped)");
   app.add_flag("--open-holes", o.open_holes,
-               "Match frame meshes with holes as they are (default: with their holes capped)");
+               "Match source and frame meshes with holes as they are (default: with their holes "
+               "capped)");
   app.add_option("--match-vertices", o.match_vertices,
                  "Match meshes with more vertices than N as decimated copies of about N (shown "
                  "as the copies; default " +
@@ -121,7 +122,7 @@ RunRequest resolve_run_request(const ViewerOptions& o, const std::string& execut
   request.source = source;
   request.job.threads = o.threads;
   request.job.frames_as_points = o.as_points;
-  request.job.cap_frame_holes = !o.open_holes;
+  request.job.cap_holes = !o.open_holes;
   request.job.matching_vertices = o.match_vertices;
   request.job.source_skeleton_file = o.skeleton;
   request.first_frame = o.frame;

@@ -186,7 +186,7 @@ void Viewer::draw_pipeline_panel() {
   ImGui::SameLine();
   rerun |= ImGui::Checkbox("frames as points", &request_.job.frames_as_points);
   help_marker("Point-set targets: frames without faces; as points: every frame's faces dropped.");
-  rerun |= ImGui::Checkbox("cap frame holes", &request_.job.cap_frame_holes);
+  rerun |= ImGui::Checkbox("cap holes", &request_.job.cap_holes);
   help_marker(
       "A frame mesh with holes is matched with them capped (shown with its caps); off: "
       "matched as it is.");
@@ -367,7 +367,11 @@ void Viewer::draw_stats_panel() {
         ("frame time, max " + std::to_string(static_cast<int>(std::ceil(worst))) + " ms").c_str(),
         0.0f, std::max(worst, 16.7f), ImVec2(-1, 48));
   }
-  if (source_ && source_->loaded_mesh)
+  if (source_ && source_->holes_capped > 0)
+    ImGui::Text("source: %d vertices, %d caps (matched as %d)",
+                source_->loaded_mesh->num_vertices(), source_->holes_capped,
+                source_->mesh.num_vertices());
+  else if (source_ && source_->loaded_mesh)
     ImGui::Text("source: %d -> %d vertices", source_->loaded_mesh->num_vertices(),
                 source_->mesh.num_vertices());
   else if (source_)

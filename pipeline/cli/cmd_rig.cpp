@@ -53,7 +53,8 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
                 "Read the frames as point sets (their faces dropped); frames without faces are "
                 "point sets anyway");
   cmd->add_flag("--open-holes", o->open_holes,
-                "Match frame meshes with holes as they are, instead of with their holes capped "
+                "Match source and frame meshes with holes as they are, instead of with their holes "
+                "capped "
                 "(the default: a hole's rim otherwise pulls the registration into it)");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
   cmd->add_option("--joint-pivots", o->joint_pivots,
@@ -106,7 +107,7 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
       options.source_skeleton_file = o->source_skeleton;
       options.load.max_vertices = o->max_vertices;
       options.frames_as_points = o->as_points;
-      options.cap_frame_holes = !o->open_holes;
+      options.cap_holes = !o->open_holes;
       options.rig_rounds = o->rig_rounds;
       options.helper_bones.per_region = o->helper_bones;
       options.keyframe_stride = o->keyframes;
