@@ -281,8 +281,19 @@ ShapeFeatures shape_features(const Mesh& mesh, const CorrespondenceOptions& opti
   return f;
 }
 
+double placement_distance(const Vertices& a, const Vertices& b) {
+  const Eigen::Index n = std::min(a.rows(), b.rows());
+  if (n == 0) return 0.0;
+  std::vector<double> d(n);
+  for (Eigen::Index i = 0; i < n; ++i) d[i] = (a.row(i) - b.row(i)).norm();
+  const Eigen::Index q = (3 * n) / 4;
+  std::nth_element(d.begin(), d.begin() + q, d.end());
+  return d[q];
+}
+
 CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures& target,
-                                const CorrespondenceOptions& options, const CancelToken* cancel) {
+                                const CorrespondenceOptions& options, const CancelToken* cancel,
+                                const Vertices* near_placement) {
   CorrespondenceResult result;
   auto t = StageClock::now();
   auto hypotheses = match_base_points(source.base, target.base, options.matching);
@@ -454,7 +465,8 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
     // Screening (mesh targets): a few steps tell the clear losers already.
     std::vector<double> screen_cost(K, 0.0);
     std::vector<char> tried(K, 1);
-    const bool screen = !target.point_set && options.hypothesis_screen_iterations > 0 &&
+    const bool screen = !target.point_set && !near_placement &&
+                        options.hypothesis_screen_iterations > 0 &&
                         options.hypothesis_screen_iterations < quick.iterations;
     if (screen) {
       RegistrationOptions first = quick;
@@ -477,7 +489,16 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
         std::fprintf(stderr, "  shortlisted %d: screened %.5f alignment %.5f\n", shortlist[k],
                      screen_cost[k], cost[k]);
     }
-    const size_t best = std::min_element(cost.begin(), cost.end()) - cost.begin();
+    size_t best = std::min_element(cost.begin(), cost.end()) - cost.begin();
+    if (near_placement && near_placement->rows() == source.mesh.num_vertices()) {
+      const double limit = options.near_placement_cost_ratio * cost[best];
+      double nearest = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < K; ++k) {
+        if (!(cost[k] <= limit)) continue;
+        const double d = placement_distance(trials[k].deformed, *near_placement);
+        if (d < nearest) nearest = d, best = k;
+      }
+    }
     chosen = shortlist[best];
     chosen_trial = std::move(trials[best]);
     chosen_cost = cost[best];

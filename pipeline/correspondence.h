@@ -73,6 +73,9 @@ struct CorrespondenceOptions {
   // trial for 361 of 599 shortlisted hypotheses against 171, for the same decisions.
   int hypothesis_screen_iterations = 5;
   double hypothesis_screen_ratio = 1.5;
+  // correspond's near_placement: hypotheses aligning within this ratio of the best are
+  // candidates for the one nearest the neighbour's placement.
+  double near_placement_cost_ratio = 1.25;
   // Start the registration from a min-cost-flow map of the embedding instead of the
   // chosen hypothesis's nearest map (measured on 11 crane frames: mean error 0.0183 vs
   // 0.0185 without it, for 0.2 s more per frame).
@@ -192,9 +195,19 @@ struct CorrespondenceResult {
   std::map<std::string, double> timings_ms;
 };
 
+// With `near_placement` (where the source sat on a neighbouring frame of an ordered
+// sequence, one position per source vertex): every shortlisted hypothesis runs its whole
+// trial, and of those aligning within `near_placement_cost_ratio` of the best, the one
+// whose trial ends nearest that placement (placement_distance) is taken. The surface alone
+// cannot tell a walker's legs apart in mid-stride on a coarse mesh; the neighbour can.
 CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures& target,
                                 const CorrespondenceOptions& options,
-                                const CancelToken* cancel = nullptr);
+                                const CancelToken* cancel = nullptr,
+                                const Vertices* near_placement = nullptr);
+
+// The upper quartile of the distances between two placements of the same vertices (the
+// first min(rows) of each): a single limb swapped, a quarter of the body, must show.
+double placement_distance(const Vertices& a, const Vertices& b);
 
 // Correspondence from a known approximate placement of the source on the target (e.g.
 // where the source sat on the previous frame of a sequence): registration from `prior`

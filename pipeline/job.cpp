@@ -289,6 +289,58 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
                        options, cancel);
 }
 
+namespace {
+
+// Features of the frame's mesh, its correspondence (near `near_placement` when given, see
+// correspond) and the rest of the frame. Never throws but for a cancel.
+void find_frame(const SourceResult& source, FrameResult& frame, const JobOptions& options,
+                const CancelToken& cancel, const Vertices* near_placement = nullptr) {
+  cancel.throw_if_cancelled();
+  if (!source.features || source.skeleton.size() == 0) {
+    frame.error = frame.file + ": the source has no skeleton or features to transfer";
+    return;
+  }
+  try {
+    const auto start = StageClock::now();
+    const ShapeFeatures features = target_features(*frame.mesh, options.correspondence, &cancel);
+    for (const auto& [stage, ms] : features.timings_ms) frame.timings_ms["features: " + stage] = ms;
+    const ShapeFeatures* source_features = source.features.get();
+    if (frame.mesh->is_point_set()) {
+      frame.surface = std::make_shared<const Mesh>(features.mesh);
+      source_features = &point_set_source_features(source, options.correspondence);
+    }
+    CorrespondenceResult r =
+        correspond(*source_features, features, options.correspondence, &cancel, near_placement);
+    frame.symmetry =
+        r.mirrored_intrinsic_best ? "intrinsic best rejected (mirror)" : "intrinsic best kept";
+    cancel.throw_if_cancelled();
+    finish_frame(source, frame, std::move(r), options);
+    frame.timings_ms["total"] = ms_since(start);
+  } catch (const Cancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    frame.error = frame.file + ": " + e.what();
+  }
+}
+
+// A new result for `frame_in`'s frame, on its mesh as matched. A frame straight from its
+// file (between keyframes) has its holes capped and is decimated here; one from
+// process_frame is so already (a decimation may stop above matching_vertices, and must
+// not run again).
+std::shared_ptr<FrameResult> frame_again(const FrameResult& frame_in, const JobOptions& options) {
+  MatchingMeshChanges changes;
+  const bool decimated = frame_in.quality.count("decimated_from") > 0;
+  auto frame = new_frame(
+      frame_in.index, frame_in.file,
+      decimated ? frame_in.mesh : frame_mesh_for_matching(frame_in.mesh, options, &changes));
+  frame->surface = frame_in.surface;
+  keep_matching_changes(frame_in, *frame);
+  record_matching_changes(changes, *frame);
+  return frame;
+}
+
+}  // namespace
+
 std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int index,
                                                  const std::string& file,
                                                  std::shared_ptr<const Mesh> target,
@@ -300,33 +352,17 @@ std::shared_ptr<const FrameResult> process_frame(const SourceResult& source, int
                 frame_mesh_for_matching(target ? std::move(target) : std::make_shared<const Mesh>(),
                                         options, &changes));
   record_matching_changes(changes, *frame);
-  cancel.throw_if_cancelled();
-  if (!source.features || source.skeleton.size() == 0) {
-    frame->error = file + ": the source has no skeleton or features to transfer";
-    return frame;
-  }
-  try {
-    const auto start = StageClock::now();
-    const ShapeFeatures features = target_features(*frame->mesh, options.correspondence, &cancel);
-    for (const auto& [stage, ms] : features.timings_ms)
-      frame->timings_ms["features: " + stage] = ms;
-    const ShapeFeatures* source_features = source.features.get();
-    if (frame->mesh->is_point_set()) {
-      frame->surface = std::make_shared<const Mesh>(features.mesh);
-      source_features = &point_set_source_features(source, options.correspondence);
-    }
-    CorrespondenceResult r =
-        correspond(*source_features, features, options.correspondence, &cancel);
-    frame->symmetry =
-        r.mirrored_intrinsic_best ? "intrinsic best rejected (mirror)" : "intrinsic best kept";
-    cancel.throw_if_cancelled();
-    finish_frame(source, *frame, std::move(r), options);
-    frame->timings_ms["total"] = ms_since(start);
-  } catch (const Cancelled&) {
-    throw;
-  } catch (const std::exception& e) {
-    frame->error = file + ": " + e.what();
-  }
+  find_frame(source, *frame, options, cancel);
+  return frame;
+}
+
+std::shared_ptr<const FrameResult> refind_frame_near(const SourceResult& source,
+                                                     const FrameResult& neighbour,
+                                                     const FrameResult& frame_in,
+                                                     const JobOptions& options,
+                                                     const CancelToken& cancel) {
+  auto frame = frame_again(frame_in, options);
+  find_frame(source, *frame, options, cancel, &neighbour.aligned);
   return frame;
 }
 
@@ -335,17 +371,7 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
                                                const FrameResult& frame_in,
                                                const JobOptions& options,
                                                const CancelToken& cancel) {
-  // A frame straight from its file (between keyframes) has its holes capped and is
-  // decimated here; one from process_frame is so already (a decimation may stop above
-  // matching_vertices, and must not run again).
-  MatchingMeshChanges changes;
-  const bool decimated = frame_in.quality.count("decimated_from") > 0;
-  auto frame = new_frame(
-      frame_in.index, frame_in.file,
-      decimated ? frame_in.mesh : frame_mesh_for_matching(frame_in.mesh, options, &changes));
-  frame->surface = frame_in.surface;
-  keep_matching_changes(frame_in, *frame);
-  record_matching_changes(changes, *frame);
+  auto frame = frame_again(frame_in, options);
   try {
     const auto start = StageClock::now();
     const bool point_set = frame->mesh->is_point_set();

@@ -278,6 +278,16 @@ std::shared_ptr<const FrameResult> track_frame(const SourceResult& source,
                                                const FrameResult& frame, const JobOptions& options,
                                                const CancelToken& cancel);
 
+// Finds `frame` again on its own (features, base points, left/right trials), taking of
+// the hypotheses that align about as well as the best the one nearest where the source
+// sat on `neighbour` (correspond's near_placement). For temporal repair where tracking
+// from the neighbour does not hold (a pose too far from the neighbour's to register from).
+std::shared_ptr<const FrameResult> refind_frame_near(const SourceResult& source,
+                                                     const FrameResult& neighbour,
+                                                     const FrameResult& frame,
+                                                     const JobOptions& options,
+                                                     const CancelToken& cancel);
+
 // A frame assemble_rig takes into the rig: processed, with bone transforms.
 inline bool assembled_into_rig(const std::shared_ptr<const FrameResult>& frame) {
   return frame && frame->ok() && !frame->global.empty();

@@ -11,15 +11,9 @@
 namespace bsc {
 
 double placement_jump(const FrameResult& a, const FrameResult& b) {
-  const Eigen::Index n = std::min(a.aligned.rows(), b.aligned.rows());
   const Mesh& surface = b.surface_or_mesh();  // a point set's ring mesh
-  if (n == 0 || surface.num_faces() == 0) return 0.0;
-  std::vector<double> d(n);
-  for (Eigen::Index i = 0; i < n; ++i) d[i] = (a.aligned.row(i) - b.aligned.row(i)).norm();
-  // The upper quartile: a single limb swapped (a quarter of the body) must show.
-  const Eigen::Index q = (3 * n) / 4;
-  std::nth_element(d.begin(), d.begin() + q, d.end());
-  return d[q] / std::sqrt(surface_area(surface.V, surface.F));
+  if (surface.num_faces() == 0) return 0.0;
+  return placement_distance(a.aligned, b.aligned) / std::sqrt(surface_area(surface.V, surface.F));
 }
 
 namespace {
@@ -117,21 +111,30 @@ std::vector<int> repair_temporal_consistency(
     const bool unsure = frames[f]->mesh->is_point_set() &&
                         frames[f]->symmetry_confidence < temporal.recheck_below_confidence;
     if (jump <= temporal.jump && !poor[k] && !unsure) return;
-    auto tracked = track_frame(source, *frames[g], *frames[f], options, cancel);
-    if (!tracked->ok()) return;
-    const double tracked_jump = placement_jump(*tracked, *frames[g]);
-    if (std::getenv("BSC_DEBUG_TEMPORAL"))
-      std::fprintf(
-          stderr,
-          "frame %d vs %d: jump %.4f cost %.5f (neighbour %.5f) -> tracked jump %.4f cost %.5f\n",
-          f, g, jump, cost(*frames[f]), cost(*frames[g]), tracked_jump, cost(*tracked));
     // Kept when it aligns better, or about as well while staying with its neighbour.
-    const bool aligns_better = cost(*tracked) < cost(*frames[f]);
-    const bool closer = tracked_jump < jump && cost(*tracked) <= 1.25 * cost(*frames[f]) + 1e-4;
-    if (aligns_better || closer) {
-      frames[f] = tracked;
+    auto replaces = [&](const std::shared_ptr<const FrameResult>& redo, const char* how) {
+      if (!redo->ok()) return false;
+      const double redo_jump = placement_jump(*redo, *frames[g]);
+      if (std::getenv("BSC_DEBUG_TEMPORAL"))
+        std::fprintf(stderr,
+                     "frame %d vs %d: jump %.4f cost %.5f (neighbour %.5f) -> %s jump %.4f cost "
+                     "%.5f\n",
+                     f, g, jump, cost(*frames[f]), cost(*frames[g]), how, redo_jump, cost(*redo));
+      const bool aligns_better = cost(*redo) < cost(*frames[f]);
+      const bool closer = redo_jump < jump && cost(*redo) <= 1.25 * cost(*frames[f]) + 1e-4;
+      if (!aligns_better && !closer) return false;
+      frames[f] = redo;
       redone.push_back(f);
-    }
+      return true;
+    };
+    if (replaces(track_frame(source, *frames[g], *frames[f], options, cancel), "tracked")) return;
+    // A jump that tracking cannot undo (a pose too far from the neighbour's to register
+    // from, e.g. every other frame of a walk) after a near tie: the frame may have taken the
+    // other labelling of a nearly symmetric pose, which the surface alone does not tell
+    // apart on a coarse mesh. Found again on its own, with the hypothesis nearest the
+    // neighbour's placement.
+    if (jump > temporal.jump && frames[f]->symmetry_confidence < temporal.refind_below_confidence)
+      replaces(refind_frame_near(source, *frames[g], *frames[f], options, cancel), "refound");
   };
   const int seed = best_begin + best_length / 2;
   for (int k = seed - 1; k >= 0; --k) settle(k, k + 1);

@@ -32,6 +32,14 @@ struct TemporalOptions {
   // mesh run's; on the meshes themselves a tracked frame is less exact than one found on
   // its own (CV max 4.8 -> 6.5 %), so mesh frames are not rechecked.
   double recheck_below_confidence = 0.15;
+  // A frame that jumps, tracking from its neighbour does not bring back, and whose
+  // left/right trials ended in a near tie (confidence below this) is found again on its own
+  // with the hypothesis nearest its neighbour's placement (refind_frame_near). The bundled
+  // walk subdivided, every other frame, as 2,400-vertex copies: frame 10 at 0.001 took the
+  // other labelling of its mid-stride pose (23 % skinning RMSE; the sequence 6.85 -> 1.19 %).
+  // The crane's frames decide at 0.139 or more, so none is found twice (with --keyframes 4,
+  // 22 keyframes jump and would be, each to the same result).
+  double refind_below_confidence = 0.1;
 };
 
 // Upper-quartile displacement of the source's placement between two frames, / sqrt(area of b).

@@ -1,9 +1,9 @@
 // Large meshes matched as decimated copies (JobOptions::matching_vertices, `bsc rig
 // --match-vertices`): the bundled walk's frames Loop-subdivided once (about 9,300 vertices
-// each, every other frame) are rigged through copies of 2,400 vertices, each frame
-// decimated on its own, and the rig bound to the subdivided source. Its median frame must
-// reproduce the subdivided frames about as well as the rig found at full resolution; through
-// copies of 5,000 vertices every frame must (the left/right choice holds on each copy).
+// each, every other frame) are rigged through copies of 2,400 and of 5,000 vertices, each
+// frame decimated on its own, and the rig bound to the subdivided source. Every frame must
+// reproduce the subdivided frames about as well as the rig found at full resolution: the
+// left/right choice must hold on each copy.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,7 +12,6 @@
 
 #include "gltf_import.h"
 #include "json_file.h"
-#include "median.h"
 #include "mesh_io.h"
 #include "remesh.h"
 #include "test_support.h"
@@ -22,12 +21,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The median frame: a left/right decision that differs on one frame's copy (a copy is not
-// the frame) swings that frame's figure more than the method's accuracy.
-double median_frame_rmse(const nlohmann::json& evaluation) {
-  std::vector<double> rmse =
-      evaluation["skinning_rmse_percent_per_frame"].get<std::vector<double>>();
-  return median_of(std::move(rmse));
+// Whole sequence and worst frame within 1.5x (+ 0.1) of the full-resolution rig's.
+void expect_about_as_good(const nlohmann::json& matched, const nlohmann::json& full,
+                          const char* what) {
+  for (const char* figure :
+       {"skinning_rmse_percent_of_diagonal", "skinning_rmse_worst_frame_percent"}) {
+    std::cout << "[ info ] " << what << ": " << figure << " " << matched[figure] << " (full "
+              << full[figure] << ")\n";
+    EXPECT_LT(matched[figure].get<double>(), 1.5 * full[figure].get<double>() + 0.1)
+        << what << ": " << figure;
+  }
 }
 
 TEST(MatchingResolution, DecimatedCopiesGiveTheRigOfTheFullFrames) {
@@ -48,30 +51,22 @@ TEST(MatchingResolution, DecimatedCopiesGiveTheRigOfTheFullFrames) {
   const auto full = test::rig_and_evaluate(source, fine, fine, dir / "rig_full");
   const auto matched =
       test::rig_and_evaluate(source, fine, fine, dir / "rig_matched", {"--match-vertices", "2400"});
-  const double median_full = median_frame_rmse(full), median_matched = median_frame_rmse(matched);
-  std::cout << "[ info ] skinning RMSE of the median frame (% of the diagonal): at full "
-               "resolution "
-            << median_full << ", through 2,400-vertex copies " << median_matched
-            << " (whole sequences " << full["skinning_rmse_percent_of_diagonal"] << ", "
-            << matched["skinning_rmse_percent_of_diagonal"] << ")\n";
+  // A walk's mid-stride pose is nearly symmetric, and on a 2,400-vertex copy even the final
+  // alignment did not tell its legs apart: frame 10 took the other labelling (23 %; whole
+  // sequence 6.85 %) until temporal repair found such a frame again near its neighbour's
+  // placement (refind_frame_near).
+  expect_about_as_good(matched, full, "2,400-vertex copies");
   EXPECT_EQ(matched["frames"].get<int>(), 12);
-  EXPECT_LT(median_matched, 2.0 * median_full + 0.1);
   // The source frame is its own copy: the rig bound to the full source reproduces it.
   EXPECT_LT(matched["skinning_rmse_percent_per_frame"][0].get<double>(), 0.05);
   EXPECT_GE(matched["inside_rate"].get<double>(), 0.98);
 
   // At 5,000 vertices a screening of the left/right hypotheses by too few registration
   // steps took the mirror in 2 of the 12 frames (whole-sequence RMSE 5.35 %, worst frame
-  // 16.7 %, against 0.84 % at full resolution): no frame may fail.
+  // 16.7 %, against 0.84 % at full resolution).
   const auto finer = test::rig_and_evaluate(source, fine, fine, dir / "rig_matched_5000",
                                             {"--match-vertices", "5000"});
-  std::cout << "[ info ] through 5,000-vertex copies: whole sequence "
-            << finer["skinning_rmse_percent_of_diagonal"] << ", worst frame "
-            << finer["skinning_rmse_worst_frame_percent"] << "\n";
-  EXPECT_LT(finer["skinning_rmse_percent_of_diagonal"].get<double>(),
-            1.5 * full["skinning_rmse_percent_of_diagonal"].get<double>() + 0.1);
-  EXPECT_LT(finer["skinning_rmse_worst_frame_percent"].get<double>(),
-            1.5 * full["skinning_rmse_worst_frame_percent"].get<double>() + 0.1);
+  expect_about_as_good(finer, full, "5,000-vertex copies");
 
   // The rig is bound to the subdivided source, vertex for vertex.
   const Rig rig = import_rig_gltf(dir / "rig_matched" / "rig.glb");
