@@ -149,6 +149,54 @@ TEST(HoledFrames, CorrespondMapsOntoAHoledTargetAndMarksTheHoles) {
   EXPECT_LT(error_holed, 1.5 * error_whole + 0.002);
 }
 
+// `bsc correspond` from a holed source: the source is matched capped, and its map lines
+// are its file's vertices' (the caps' own are not written). The map onto a whole frame must
+// be about as close as the whole source's and clearly closer than with the holes open.
+TEST(HoledSource, CorrespondMapsFromACappedSource) {
+  const fs::path bundled = test::source_dir() / "assets" / "cesiumman" / "frames";
+  test::TempDir dir;
+  const Mesh whole_source = load_mesh(bundled / "frame_000.obj").mesh;
+  const fs::path target = bundled / "frame_012.obj";
+  const Mesh truth = load_mesh(target).mesh;
+  const double diagonal = bounding_box(truth.V).diagonal();
+  const Mesh holed = with_holes_in_one_piece(whole_source, 2, 0.04 * diagonal, 2, 100, 20);
+  const std::vector<int> original = original_vertices(whole_source, holed);
+  write_obj(dir / "holed.obj", holed);
+  // Mean distance (x diagonal) of each source vertex's image from its true one.
+  auto mean_error = [&](const fs::path& source, const std::vector<int>& true_vertex,
+                        const std::vector<std::string>& extra, nlohmann::json* summary) {
+    std::vector<std::string> arguments = {
+        "correspond", source.string(), target.string(), "--out", (dir / "map.txt").string(),
+        "--json"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    const auto r = test::run_bsc(arguments);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    *summary = nlohmann::json::parse(r.out);
+    const auto rows = test::read_rows(dir / "map.txt");
+    EXPECT_EQ(rows.size(), true_vertex.size());
+    double sum = 0;
+    for (size_t i = 0; i < rows.size() && i < true_vertex.size(); ++i) {
+      const int m = std::stoi(rows[i].at(0));
+      EXPECT_GE(m, 0);
+      if (m >= 0) sum += (truth.V.row(m) - truth.V.row(true_vertex[i])).norm();
+    }
+    return sum / std::max<size_t>(1, rows.size()) / diagonal;
+  };
+  std::vector<int> identity(whole_source.num_vertices());
+  for (size_t i = 0; i < identity.size(); ++i) identity[i] = static_cast<int>(i);
+  nlohmann::json whole_summary, capped_summary, open_summary;
+  const double error_whole = mean_error(bundled / "frame_000.obj", identity, {}, &whole_summary);
+  const double error_capped = mean_error(dir / "holed.obj", original, {}, &capped_summary);
+  const double error_open =
+      mean_error(dir / "holed.obj", original, {"--open-holes"}, &open_summary);
+  std::cout << "[ info ] mean map error (x diagonal) onto frame 12: whole source " << error_whole
+            << ", holed source capped " << error_capped << ", left open " << error_open << "\n";
+  EXPECT_EQ(capped_summary["source_holes_capped"].get<int>(), 2);
+  EXPECT_EQ(open_summary["source_holes_capped"].get<int>(), 0);
+  EXPECT_LT(error_capped, 2.0 * error_whole + 0.002);
+  EXPECT_LT(error_capped, 0.5 * error_open);
+}
+
 // A source with holes: the walk's source frame with two patches cut out, and whole frames.
 // The source is matched with its holes capped (skeleton, weights and features read a closed
 // surface) and the rig bound to the file's mesh, so it is compared with the frames' same

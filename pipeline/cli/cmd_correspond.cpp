@@ -22,9 +22,10 @@
 namespace bsc::cli {
 namespace {
 
-// A target vertex's number in its file; -1 for a vertex of a cap over one of its holes.
-int target_file_vertex(const LoadedMesh& t, int v) {
-  return v < static_cast<int>(t.file_index.size()) ? t.file_index[v] : -1;
+// A matched vertex's number in its mesh's file; -1 for a vertex of a cap over one of its
+// holes.
+int file_vertex(const LoadedMesh& m, int v) {
+  return v < static_cast<int>(m.file_index.size()) ? m.file_index[v] : -1;
 }
 
 nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMesh& s,
@@ -32,7 +33,7 @@ nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMe
   nlohmann::ordered_json j;
   auto& pairs = j["base_points"] = nlohmann::ordered_json::array();
   for (const auto& [a, b] : r.base_pairs)
-    pairs.push_back({{"source", s.file_index[a]}, {"target", target_file_vertex(t, b)}});
+    pairs.push_back({{"source", file_vertex(s, a)}, {"target", file_vertex(t, b)}});
   j["symmetry"] = {{"decision", r.mirrored_intrinsic_best ? "mirror of the intrinsic best rejected"
                                                           : "intrinsic best kept"},
                    {"orientation_score", r.orientation_score},
@@ -66,8 +67,8 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
                 "Use the target's vertices as a point set (its faces dropped)");
   add_max_vertices_option(cmd, o->max_vertices);
   cmd->add_flag("--open-holes", o->open_holes,
-                "Match a target mesh with holes as it is, instead of with its holes capped (the "
-                "default; a source vertex that lands on a cap, over a hole, gets -1)");
+                "Match a source or target mesh with holes as it is, instead of with its holes "
+                "capped (the default; a source vertex that lands on a cap, over a hole, gets -1)");
   cmd->add_flag(
       "--paper-only", o->paper_only,
       "The paper's map only: min-cost flow on the base-point embedding, no surface registration");
@@ -80,11 +81,13 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       CorrespondenceOptions options;
       options.register_surfaces = !o->paper_only;
       auto& cancel = interrupt_token();
-      ShapeFeatures fs = shape_features(s.mesh, options, true, &cancel);
-      // A target with holes is matched with them capped (hole_filling.h); the caps'
-      // vertices come after the file's.
-      const FilledMesh target =
-          o->open_holes ? FilledMesh{t.mesh, t.mesh.num_vertices(), 0, 0} : fill_holes(t.mesh);
+      // Meshes with holes are matched with them capped (hole_filling.h); the caps' vertices
+      // come after the file's, so a source's map lines are its first vertices'.
+      auto capped = [&](const Mesh& mesh) {
+        return o->open_holes ? FilledMesh{mesh, mesh.num_vertices(), 0, 0} : fill_holes(mesh);
+      };
+      const FilledMesh source = capped(s.mesh), target = capped(t.mesh);
+      ShapeFeatures fs = shape_features(source.mesh, options, true, &cancel);
       ShapeFeatures ft;
       try {
         ft = target_features(target.mesh, options, &cancel);
@@ -97,14 +100,15 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       int file_vertices = 0;
       for (int v : s.file_index) file_vertices = std::max(file_vertices, v + 1);
       std::vector<int> by_file(file_vertices, -1);
-      for (size_t i = 0; i < r.map.size(); ++i)
-        by_file[s.file_index[i]] = target_file_vertex(t, r.map[i]);
+      for (size_t i = 0; i < s.file_index.size(); ++i)
+        by_file[s.file_index[i]] = file_vertex(t, r.map[i]);
       write_file_atomically(o->out, [&](std::ostream& out) {
         for (int v : by_file) out << v << '\n';
       });
       if (o->json) {
         auto j = result_json(r, s, t);
         j["holes_capped"] = target.holes_filled;
+        j["source_holes_capped"] = source.holes_filled;
         for (const auto& [k, v] : fs.timings_ms) j["source_timings_ms"][k] = v;
         for (const auto& [k, v] : ft.timings_ms) j["target_timings_ms"][k] = v;
         std::cout << j.dump(2) << '\n';
