@@ -197,6 +197,60 @@ TEST(HoledSource, CorrespondMapsFromACappedSource) {
   EXPECT_LT(error_capped, 0.5 * error_open);
 }
 
+// `bsc skeleton` on a holed mesh: contracted and grouped with its holes capped, as `bsc rig`
+// does with its source, so it comes out as the whole mesh's skeleton (the same joints, about
+// where they were); every vertex of the file gets a joint and no group holds a cap's vertex.
+// Measured over 9 draws of two holes: capped, the same joints every time, 0.010-0.027 of the
+// diagonal from the whole mesh's; left open, other joints twice (this draw among them) and
+// 0.022-0.044 otherwise.
+TEST(HoledSource, SkeletonIsExtractedWithTheHolesCapped) {
+  const fs::path bundled = test::source_dir() / "assets" / "cesiumman" / "frames";
+  test::TempDir dir;
+  const Mesh whole = load_mesh(bundled / "frame_000.obj").mesh;
+  const double diagonal = bounding_box(whole.V).diagonal();
+  const Mesh holed = with_holes_in_one_piece(whole, 2, 0.04 * diagonal, 5, 100, 20);
+  write_obj(dir / "holed.obj", holed);
+  auto skeleton = [&](const fs::path& mesh, const std::string& out,
+                      const std::vector<std::string>& extra) {
+    std::vector<std::string> arguments = {"skeleton", mesh.string(), "--out", (dir / out).string()};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    const auto r = test::run_bsc(arguments);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_json_file(dir / out, "skeleton");
+  };
+  const auto from_whole = skeleton(bundled / "frame_000.obj", "whole.json", {});
+  const auto capped = skeleton(dir / "holed.obj", "capped.json", {});
+  const auto open = skeleton(dir / "holed.obj", "open.json", {"--open-holes"});
+  auto names = [](const nlohmann::json& s) {
+    std::vector<std::string> n;
+    for (const auto& j : s["joints"]) n.push_back(j["name"].get<std::string>());
+    return n;
+  };
+  // Mean distance of a skeleton's joints from the whole mesh's (x diagonal); 1 when the
+  // joints differ.
+  auto mean_move = [&](const nlohmann::json& s) {
+    if (names(s) != names(from_whole)) return 1.0;
+    double sum = 0;
+    for (size_t j = 0; j < from_whole["joints"].size(); ++j) {
+      Eigen::Vector3d a, b;
+      for (int k = 0; k < 3; ++k) {
+        a[k] = from_whole["joints"][j]["position"][k].get<double>();
+        b[k] = s["joints"][j]["position"][k].get<double>();
+      }
+      sum += (a - b).norm();
+    }
+    return sum / from_whole["joints"].size() / diagonal;
+  };
+  const double move_capped = mean_move(capped), move_open = mean_move(open);
+  std::cout << "[ info ] mean joint distance from the whole mesh's skeleton (x diagonal): capped "
+            << move_capped << ", left open " << move_open << "\n";
+  EXPECT_LT(move_capped, 0.03);
+  EXPECT_LT(move_capped, move_open);
+  EXPECT_EQ(capped["vertex_joint"].size(), static_cast<size_t>(holed.num_vertices()));
+  for (const auto& group : capped["joint_groups"])
+    for (const auto& v : group) EXPECT_LT(v.get<int>(), holed.num_vertices());
+}
+
 // A source with holes: the walk's source frame with two patches cut out, and whole frames.
 // The source is matched with its holes capped (skeleton, weights and features read a closed
 // surface) and the rig bound to the file's mesh, so it is compared with the frames' same

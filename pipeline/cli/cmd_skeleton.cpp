@@ -13,6 +13,7 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "errors.h"
+#include "hole_filling.h"
 #include "joint_skeleton.h"
 #include "mesh_io.h"
 #include "parallel.h"
@@ -34,6 +35,7 @@ struct Options {
   int threads = 1;
   bool json = false;
   bool generic = false;
+  bool open_holes = false;
   long long max_vertices = kDefaultMaxVertices;
 };
 
@@ -56,10 +58,12 @@ std::vector<int> to_file_order(const LoadedMesh& loaded, const RawMesh& raw, con
   return out;
 }
 
+// The groups' vertices in the file's numbering; a cap's vertices (after the file's) are left out.
 std::vector<std::vector<int>> groups_to_file_order(const LoadedMesh& loaded, const std::vector<std::vector<int>>& groups) {
-  std::vector<std::vector<int>> out = groups;
-  for (auto& g : out)
-    for (int& v : g) v = loaded.file_index[v];
+  std::vector<std::vector<int>> out(groups.size());
+  for (size_t g = 0; g < groups.size(); ++g)
+    for (int v : groups[g])
+      if (v < static_cast<int>(loaded.file_index.size())) out[g].push_back(loaded.file_index[v]);
   return out;
 }
 
@@ -138,6 +142,7 @@ struct FrameRun {
   SourceSkeleton result;
   LoadedMesh loaded;
   RawMesh raw;
+  Mesh matched;  // the loaded mesh with any holes capped (the caps' vertices after the file's)
 };
 
 FrameRun run_one(const std::string& file, const Options& o, const Skeleton* given, const CancelToken& cancel) {
@@ -148,8 +153,20 @@ FrameRun run_one(const std::string& file, const Options& o, const Skeleton* give
   SourceSkeletonOptions so;
   so.threads = o.threads;
   so.joints.recognise_human = !o.generic;
-  if (given) run.result = fit_given_skeleton(run.loaded.mesh, *given, so, &cancel);
-  else run.result = extract_source_skeleton(run.loaded.mesh, so, &cancel);
+  // As `bsc rig` does with its source: a mesh with holes is contracted and grouped with
+  // them capped (hole_filling.h).
+  FilledMesh filled = o.open_holes
+                          ? FilledMesh{run.loaded.mesh, run.loaded.mesh.num_vertices(), 0, 0}
+                          : fill_holes(run.loaded.mesh);
+  run.matched = std::move(filled.mesh);
+  if (given)
+    run.result = fit_given_skeleton(run.matched, *given, so, &cancel);
+  else
+    run.result = extract_source_skeleton(run.matched, so, &cancel);
+  if (filled.holes_filled > 0)
+    run.result.notes.insert(
+        run.result.notes.begin(),
+        "matched with its " + std::to_string(filled.holes_filled) + " holes capped");
   for (const auto& f : run.loaded.report.findings)
     if (f.severity != Severity::Info) run.result.notes.insert(run.result.notes.begin(), f.message);
   return run;
@@ -171,7 +188,7 @@ int run_single(const Options& o) {
   write_text_file_atomically(o.out, skeleton_file_json(run));
   if (!o.contracted.empty()) {
     if (!run.result.extracted) throw InputError(o.contracted, "--contracted needs an extracted skeleton (no --source-skeleton)");
-    write_obj(o.contracted, Mesh{run.result.contracted, run.loaded.mesh.F});
+    write_obj(o.contracted, Mesh{run.result.contracted, run.matched.F});
   }
   if (o.json) std::cout << summary_json(o.mesh, run.result).dump(2) << '\n';
   else print_summary(o.mesh, run.result);
@@ -325,6 +342,9 @@ void add_skeleton_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--contracted", opts->contracted, "Also write the contracted mesh (OBJ)");
   cmd->add_option("--threads", opts->threads, "Worker threads (0: every core)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", opts->json, "Print the summary as JSON");
+  cmd->add_flag(
+      "--open-holes", opts->open_holes,
+      "Extract from a mesh with holes as it is, instead of with its holes capped (the default)");
   cmd->add_flag("--generic", opts->generic,
                 "Do not recognise a person: joints at the curve skeleton's ends, branches and bends only");
   add_max_vertices_option(cmd, opts->max_vertices);
