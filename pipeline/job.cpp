@@ -363,6 +363,8 @@ std::shared_ptr<const FrameResult> refind_frame_near(const SourceResult& source,
                                                      const CancelToken& cancel) {
   auto frame = frame_again(frame_in, options);
   find_frame(source, *frame, options, cancel, &neighbour.aligned);
+  if (frame->ok())
+    frame->symmetry += ", nearest neighbouring frame " + std::to_string(neighbour.index);
   return frame;
 }
 
