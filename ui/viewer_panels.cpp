@@ -181,16 +181,15 @@ void Viewer::draw_pipeline_panel() {
   help_marker(
       "Meshes with more vertices are matched (and shown) as decimated copies of about this "
       "many; the exported rig is bound to the full source. 0: full resolution. Enter applies.");
+  rerun |= ImGui::Checkbox("cap holes", &request_.job.cap_holes);
+  help_marker(
+      "A mesh with holes, the source or a frame, is matched with them capped (shown with its "
+      "caps; the exported rig is bound to the source's file); off: matched as it is.");
   ImGui::TextDisabled("Frame options (re-run frames only)");
   rerun |= ImGui::Checkbox("point-set targets", &request_.frame_load.allow_point_set);
   ImGui::SameLine();
   rerun |= ImGui::Checkbox("frames as points", &request_.job.frames_as_points);
   help_marker("Point-set targets: frames without faces; as points: every frame's faces dropped.");
-  rerun |= ImGui::Checkbox("cap holes", &request_.job.cap_holes);
-  help_marker(
-      "A frame mesh with holes is matched with them capped (shown with its caps); off: "
-      "matched as it is.");
-  ImGui::SameLine();
   ImGui::SetNextItemWidth(70.0f);
   ImGui::SliderInt("threads", &request_.job.threads, 0, std::max(1, resolve_thread_count(0)));
   help_marker("Frame workers; 0: every core but one. Applies at the next run.");
@@ -367,11 +366,14 @@ void Viewer::draw_stats_panel() {
         ("frame time, max " + std::to_string(static_cast<int>(std::ceil(worst))) + " ms").c_str(),
         0.0f, std::max(worst, 16.7f), ImVec2(-1, 48));
   }
-  if (source_ && source_->holes_capped > 0)
-    ImGui::Text("source: %d vertices, %d caps (matched as %d)",
-                source_->loaded_mesh->num_vertices(), source_->holes_capped,
-                source_->mesh.num_vertices());
-  else if (source_ && source_->loaded_mesh)
+  if (source_ && source_->holes_capped > 0) {
+    const int file_vertices = source_->loaded_mesh->num_vertices();
+    if (source_->mesh.num_vertices() == file_vertices + source_->cap_vertices)
+      ImGui::Text("source: %d vertices + %d caps", file_vertices, source_->holes_capped);
+    else  // capped, then decimated
+      ImGui::Text("source: %d + %d caps -> %d", file_vertices, source_->holes_capped,
+                  source_->mesh.num_vertices());
+  } else if (source_ && source_->loaded_mesh)
     ImGui::Text("source: %d -> %d vertices", source_->loaded_mesh->num_vertices(),
                 source_->mesh.num_vertices());
   else if (source_)
