@@ -164,4 +164,8 @@ FilledMesh fill_holes(const Mesh& mesh, const HoleFillingOptions& options) {
   return out;
 }
 
+FilledMesh fill_holes_if(bool cap, const Mesh& mesh, const HoleFillingOptions& options) {
+  return cap ? fill_holes(mesh, options) : FilledMesh{mesh, mesh.num_vertices(), 0, 0};
+}
+
 }  // namespace bsc

@@ -33,5 +33,7 @@ struct FilledMesh {
 
 // The mesh with every boundary loop capped (the input unchanged when it has none).
 FilledMesh fill_holes(const Mesh& mesh, const HoleFillingOptions& options = {});
+// The same when `cap` (a command's default), else `mesh` as it is (`--open-holes`).
+FilledMesh fill_holes_if(bool cap, const Mesh& mesh, const HoleFillingOptions& options = {});
 
 }  // namespace bsc

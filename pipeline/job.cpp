@@ -48,8 +48,6 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
     }
   }
   const Mesh& matched = capped ? *capped : loaded.mesh;
-  // The matched mesh's vertex -> the file's (-1: a cap's).
-  auto file_vertex = [&](int v) { return v < file_vertices ? loaded.file_index[v] : -1; };
   Decimation copy;
   bool decimated = false;
   if (matched_decimated(matched, options)) {
@@ -62,7 +60,8 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
   }
   if (decimated) {
     source->file_index.resize(copy.kept.size());
-    for (size_t i = 0; i < copy.kept.size(); ++i) source->file_index[i] = file_vertex(copy.kept[i]);
+    for (size_t i = 0; i < copy.kept.size(); ++i)
+      source->file_index[i] = loaded.file_vertex(copy.kept[i]);
     source->notes.push_back(source_file + ": matched as a decimated copy of " +
                             std::to_string(copy.mesh.num_vertices()) + " of its " +
                             std::to_string(file_vertices) + " vertices");
@@ -71,7 +70,7 @@ std::shared_ptr<const SourceResult> prepare_source(const std::string& source_fil
     source->loaded_mesh_nearest = std::move(copy.nearest);
   } else if (capped) {
     source->file_index.resize(capped->num_vertices());
-    for (int v = 0; v < capped->num_vertices(); ++v) source->file_index[v] = file_vertex(v);
+    for (int v = 0; v < capped->num_vertices(); ++v) source->file_index[v] = loaded.file_vertex(v);
     source->mesh = std::move(*capped);
     source->loaded_mesh_nearest.resize(file_vertices);
     std::iota(source->loaded_mesh_nearest.begin(), source->loaded_mesh_nearest.end(), 0);

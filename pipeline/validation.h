@@ -59,6 +59,11 @@ struct LoadedMesh {
   // bow-tie vertex was split).
   std::vector<int> file_index;
   int file_vertices = 0;  // vertices in the file
+  // Mesh vertex v's index in the file; -1 past the loaded mesh's vertices (those of caps
+  // added after them, hole_filling.h).
+  int file_vertex(int v) const {
+    return v >= 0 && v < static_cast<int>(file_index.size()) ? file_index[v] : -1;
+  }
   MeshReport report;
 };
 

@@ -22,18 +22,12 @@
 namespace bsc::cli {
 namespace {
 
-// A matched vertex's number in its mesh's file; -1 for a vertex of a cap over one of its
-// holes.
-int file_vertex(const LoadedMesh& m, int v) {
-  return v < static_cast<int>(m.file_index.size()) ? m.file_index[v] : -1;
-}
-
 nlohmann::ordered_json result_json(const CorrespondenceResult& r, const LoadedMesh& s,
                                    const LoadedMesh& t) {
   nlohmann::ordered_json j;
   auto& pairs = j["base_points"] = nlohmann::ordered_json::array();
   for (const auto& [a, b] : r.base_pairs)
-    pairs.push_back({{"source", file_vertex(s, a)}, {"target", file_vertex(t, b)}});
+    pairs.push_back({{"source", s.file_vertex(a)}, {"target", t.file_vertex(b)}});
   j["symmetry"] = {{"decision", r.mirrored_intrinsic_best ? "mirror of the intrinsic best rejected"
                                                           : "intrinsic best kept"},
                    {"orientation_score", r.orientation_score},
@@ -83,10 +77,8 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       auto& cancel = interrupt_token();
       // Meshes with holes are matched with them capped (hole_filling.h); the caps' vertices
       // come after the file's, so a source's map lines are its first vertices'.
-      auto capped = [&](const Mesh& mesh) {
-        return o->open_holes ? FilledMesh{mesh, mesh.num_vertices(), 0, 0} : fill_holes(mesh);
-      };
-      const FilledMesh source = capped(s.mesh), target = capped(t.mesh);
+      const FilledMesh source = fill_holes_if(!o->open_holes, s.mesh),
+                       target = fill_holes_if(!o->open_holes, t.mesh);
       ShapeFeatures fs = shape_features(source.mesh, options, true, &cancel);
       ShapeFeatures ft;
       try {
@@ -101,7 +93,7 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       for (int v : s.file_index) file_vertices = std::max(file_vertices, v + 1);
       std::vector<int> by_file(file_vertices, -1);
       for (size_t i = 0; i < s.file_index.size(); ++i)
-        by_file[s.file_index[i]] = file_vertex(t, r.map[i]);
+        by_file[s.file_index[i]] = t.file_vertex(r.map[i]);
       write_file_atomically(o->out, [&](std::ostream& out) {
         for (int v : by_file) out << v << '\n';
       });

@@ -63,7 +63,7 @@ std::vector<std::vector<int>> groups_to_file_order(const LoadedMesh& loaded, con
   std::vector<std::vector<int>> out(groups.size());
   for (size_t g = 0; g < groups.size(); ++g)
     for (int v : groups[g])
-      if (v < static_cast<int>(loaded.file_index.size())) out[g].push_back(loaded.file_index[v]);
+      if (loaded.file_vertex(v) >= 0) out[g].push_back(loaded.file_vertex(v));
   return out;
 }
 
@@ -155,9 +155,7 @@ FrameRun run_one(const std::string& file, const Options& o, const Skeleton* give
   so.joints.recognise_human = !o.generic;
   // As `bsc rig` does with its source: a mesh with holes is contracted and grouped with
   // them capped (hole_filling.h).
-  FilledMesh filled = o.open_holes
-                          ? FilledMesh{run.loaded.mesh, run.loaded.mesh.num_vertices(), 0, 0}
-                          : fill_holes(run.loaded.mesh);
+  FilledMesh filled = fill_holes_if(!o.open_holes, run.loaded.mesh);
   run.matched = std::move(filled.mesh);
   if (given)
     run.result = fit_given_skeleton(run.matched, *given, so, &cancel);
