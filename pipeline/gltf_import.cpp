@@ -3,9 +3,9 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <map>
 
 #include "errors.h"
@@ -163,16 +163,47 @@ std::string extras_string(const tinygltf::Value& extras, const std::string& key)
   return extras.Get(key).Get<std::string>();
 }
 
+// The GLB container's chunk layout (glTF 2.0, section 4.4): a 12-byte header, a JSON chunk
+// and an optional BIN chunk, each an 8-byte chunk header and its length in bytes. tinygltf 2.7
+// checks the BIN chunk's length without its 8-byte header and then reads up to 8 bytes past
+// the end of the file, so the layout is checked here first. Empty when it holds.
+std::string glb_layout_problem(const std::vector<unsigned char>& bytes) {
+  auto word = [&](size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, bytes.data() + at, 4);  // GLB is little-endian, as every target here
+    return std::uint64_t{v};
+  };
+  const std::uint64_t size = bytes.size();
+  if (size < 20) return "the GLB header is cut short";
+  const std::uint64_t length = word(8);
+  if (length > size)
+    return "the GLB header declares " + std::to_string(length) + " bytes, the file has " +
+           std::to_string(size);
+  const std::uint64_t json_end = 20 + word(12);
+  if (json_end > length) return "the GLB's JSON chunk reaches past the end of the file";
+  if (json_end == length) return {};  // no BIN chunk
+  if (json_end + 8 > length) return "the GLB's BIN chunk header is cut short";
+  if (json_end + 8 + word(json_end) > length)
+    return "the GLB's BIN chunk reaches past the end of the file";
+  return {};
+}
+
 tinygltf::Model load_model(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw InputError(file.string(), "no such file");
   if (std::filesystem::is_directory(file, ec))
     throw InputError(file.string(), "is a directory, not a glTF file");
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(file.string(), "cannot open the file for reading");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
-  if (bytes.size() > 0xffffffffu) throw InputError(file.string(), "too large for glTF");
+  const std::streamoff file_size = in.tellg();
+  if (file_size < 0) throw InputError(file.string(), "cannot read the file");
+  if (file_size > 0xffffffffLL) throw InputError(file.string(), "too large for glTF");
+  // Exactly the file's bytes (no spare capacity), so that a read past the end is the
+  // sanitizers' to see.
+  std::vector<unsigned char> bytes(static_cast<size_t>(file_size));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), file_size))
+    throw InputError(file.string(), "cannot read the file");
   const std::string base_dir = std::filesystem::absolute(file, ec).parent_path().string();
 
   tinygltf::TinyGLTF loader;
@@ -180,6 +211,8 @@ tinygltf::Model load_model(const std::filesystem::path& file) {
   std::string err, warn;
   bool ok = false;
   if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
+    if (auto problem = glb_layout_problem(bytes); !problem.empty())
+      throw InputError(file.string(), "not a readable glTF file: " + problem);
     ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                      static_cast<unsigned>(bytes.size()), base_dir);
   } else {

@@ -94,7 +94,12 @@ for target in "${targets[@]}"; do
   else
     status=1
     summary+=("$target: FAILED (see $findings/fuzz.log; reproducer in $findings)")
-    tail -40 "$findings/fuzz.log" 2>/dev/null || true
+    # The sanitizer's report with its stack when there is one, else the log's end.
+    if grep -q '^==[0-9]*==ERROR' "$findings/fuzz.log" 2>/dev/null; then
+      sed -n '/^==[0-9]*==ERROR/,$p' "$findings/fuzz.log" | head -60
+    else
+      tail -40 "$findings/fuzz.log" 2>/dev/null || true
+    fi
   fi
 done
 printf '%s\n' "${summary[@]}"

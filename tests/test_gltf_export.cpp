@@ -445,6 +445,35 @@ TEST(GltfExport, RejectsBadRigsAndFormatsWithoutTouchingTheOldFile) {
   expect_same_rig(other, import_rig_gltf(dir / "pair.gltf"), 1e-6);
 }
 
+// A GLB whose BIN chunk header and JSON buffer claim `extra` bytes more than the file holds
+// (the chunk's length still within the GLB header's total, which tinygltf 2.7 checks without
+// the chunk's own 8-byte header).
+std::string glb_with_bin_chunk_past_the_end(const std::string& glb, std::uint32_t extra) {
+  auto word = [&](size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, glb.data() + at, 4);
+    return v;
+  };
+  const std::uint32_t json_length = word(12);
+  nlohmann::json json = nlohmann::json::parse(glb.substr(20, json_length));
+  json["buffers"][0]["byteLength"] = json["buffers"][0]["byteLength"].get<std::uint32_t>() + extra;
+  std::string text = json.dump();
+  text.resize((text.size() + 3) / 4 * 4, ' ');
+  const std::string bin = glb.substr(20 + json_length + 8);
+  auto put = [](std::string& out, std::uint32_t v) {
+    out.append(reinterpret_cast<const char*>(&v), 4);
+  };
+  std::string out = "glTF";
+  put(out, 2);
+  put(out, static_cast<std::uint32_t>(20 + text.size() + 8 + bin.size()));
+  put(out, static_cast<std::uint32_t>(text.size()));
+  put(out, 0x4E4F534A);  // JSON
+  out += text;
+  put(out, static_cast<std::uint32_t>(bin.size() + extra));
+  put(out, 0x004E4942);  // BIN
+  return out + bin;
+}
+
 TEST(GltfImport, BadFilesAreInputErrorsNamingTheFile) {
   test::TempDir dir;
   const Rig rig = test::capsule_chain_rig(3, 4);
@@ -458,10 +487,15 @@ TEST(GltfImport, BadFilesAreInputErrorsNamingTheFile) {
   test::write_text(
       dir / "cycle.gltf",
       R"({"asset": {"version": "2.0"}, "nodes": [{"children": [1]}, {"children": [0]}]})");
+  test::write_text(dir / "bin_past_end.glb", glb_with_bin_chunk_past_the_end(glb, 8));
+  // The rebuilt file itself is good: only the 8 bytes make it bad.
+  test::write_text(dir / "bin_exact.glb", glb_with_bin_chunk_past_the_end(glb, 0));
+  ASSERT_NO_THROW(import_rig_gltf(dir / "bin_exact.glb"));
   export_rig_gltf(rig, dir / "lost_bin.gltf");
   std::filesystem::remove(dir / "lost_bin.bin");
-  for (const std::string name : {"truncated.glb", "garbage.glb", "empty.gltf", "no_skin.gltf",
-                                 "cycle.gltf", "lost_bin.gltf", "missing.glb"}) {
+  for (const std::string name :
+       {"truncated.glb", "garbage.glb", "empty.gltf", "no_skin.gltf", "cycle.gltf", "lost_bin.gltf",
+        "missing.glb", "bin_past_end.glb"}) {
     try {
       import_rig_gltf(dir / name);
       ADD_FAILURE() << name << " was accepted";
