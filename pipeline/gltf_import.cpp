@@ -207,6 +207,11 @@ tinygltf::Model load_model(const std::filesystem::path& file) {
   const std::string base_dir = std::filesystem::absolute(file, ec).parent_path().string();
 
   tinygltf::TinyGLTF loader;
+  // A rig needs no images, and tinygltf 2.7 hands the decoder an image's buffer view without
+  // checking it against its buffer (a read past the buffer's end): images are not decoded.
+  loader.SetImageLoader([](tinygltf::Image*, int, std::string*, std::string*, int, int,
+                           const unsigned char*, int, void*) { return true; },
+                        nullptr);
   tinygltf::Model model;
   std::string err, warn;
   bool ok = false;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -445,10 +446,11 @@ TEST(GltfExport, RejectsBadRigsAndFormatsWithoutTouchingTheOldFile) {
   expect_same_rig(other, import_rig_gltf(dir / "pair.gltf"), 1e-6);
 }
 
-// A GLB whose BIN chunk header and JSON buffer claim `extra` bytes more than the file holds
-// (the chunk's length still within the GLB header's total, which tinygltf 2.7 checks without
-// the chunk's own 8-byte header).
-std::string glb_with_bin_chunk_past_the_end(const std::string& glb, std::uint32_t extra) {
+// `glb` rebuilt with its JSON edited and its BIN chunk header claiming `bin_extra` bytes
+// more than the file holds (the chunk still within the GLB header's total length, which
+// tinygltf 2.7 checks without the chunk's own 8-byte header).
+std::string rebuilt_glb(const std::string& glb, const std::function<void(nlohmann::json&)>& edit,
+                        std::uint32_t bin_extra = 0) {
   auto word = [&](size_t at) {
     std::uint32_t v;
     std::memcpy(&v, glb.data() + at, 4);
@@ -456,7 +458,7 @@ std::string glb_with_bin_chunk_past_the_end(const std::string& glb, std::uint32_
   };
   const std::uint32_t json_length = word(12);
   nlohmann::json json = nlohmann::json::parse(glb.substr(20, json_length));
-  json["buffers"][0]["byteLength"] = json["buffers"][0]["byteLength"].get<std::uint32_t>() + extra;
+  edit(json);
   std::string text = json.dump();
   text.resize((text.size() + 3) / 4 * 4, ' ');
   const std::string bin = glb.substr(20 + json_length + 8);
@@ -469,7 +471,7 @@ std::string glb_with_bin_chunk_past_the_end(const std::string& glb, std::uint32_
   put(out, static_cast<std::uint32_t>(text.size()));
   put(out, 0x4E4F534A);  // JSON
   out += text;
-  put(out, static_cast<std::uint32_t>(bin.size() + extra));
+  put(out, static_cast<std::uint32_t>(bin.size() + bin_extra));
   put(out, 0x004E4942);  // BIN
   return out + bin;
 }
@@ -487,10 +489,17 @@ TEST(GltfImport, BadFilesAreInputErrorsNamingTheFile) {
   test::write_text(
       dir / "cycle.gltf",
       R"({"asset": {"version": "2.0"}, "nodes": [{"children": [1]}, {"children": [0]}]})");
-  test::write_text(dir / "bin_past_end.glb", glb_with_bin_chunk_past_the_end(glb, 8));
-  // The rebuilt file itself is good: only the 8 bytes make it bad.
-  test::write_text(dir / "bin_exact.glb", glb_with_bin_chunk_past_the_end(glb, 0));
-  ASSERT_NO_THROW(import_rig_gltf(dir / "bin_exact.glb"));
+  // The buffer as long as the BIN chunk claims, 8 bytes past the file's end.
+  test::write_text(dir / "bin_past_end.glb", rebuilt_glb(
+                                                 glb,
+                                                 [](nlohmann::json& json) {
+                                                   auto& length = json["buffers"][0]["byteLength"];
+                                                   length = length.get<std::uint32_t>() + 8;
+                                                 },
+                                                 8));
+  // Rebuilt as it was, the file is good: only the 8 bytes make it bad.
+  test::write_text(dir / "rebuilt.glb", rebuilt_glb(glb, [](nlohmann::json&) {}));
+  ASSERT_NO_THROW(import_rig_gltf(dir / "rebuilt.glb"));
   export_rig_gltf(rig, dir / "lost_bin.gltf");
   std::filesystem::remove(dir / "lost_bin.bin");
   for (const std::string name :
@@ -504,6 +513,21 @@ TEST(GltfImport, BadFilesAreInputErrorsNamingTheFile) {
     }
   }
   EXPECT_THROW(import_rig_gltf(dir.path()), InputError);
+}
+
+// A rig needs no images: one that does not decode (or whose view tinygltf would hand the
+// decoder unchecked) does not stop the rig from being read.
+TEST(GltfImport, ImagesAreNotDecoded) {
+  test::TempDir dir;
+  const Rig rig = test::capsule_chain_rig(3, 4);
+  export_rig_gltf(rig, dir / "rig.glb");
+  test::write_text(
+      dir / "image.glb", rebuilt_glb(test::read_text(dir / "rig.glb"), [](nlohmann::json& json) {
+        json["bufferViews"].push_back({{"buffer", 0}, {"byteLength", 64}});
+        json["images"] = {
+            {{"bufferView", json["bufferViews"].size() - 1}, {"mimeType", "image/png"}}};
+      }));
+  expect_same_rig(rig, import_rig_gltf(dir / "image.glb"), 1e-6);
 }
 
 }  // namespace
