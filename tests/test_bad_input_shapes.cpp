@@ -156,6 +156,32 @@ TEST(BadInputShapes, PointCloudsAreRefusedAsSourcesAndTooSmallAsFrames) {
   EXPECT_TRUE(test::contains_text(r.out, "vertices        " + std::to_string(sphere.V.rows()))) << r.out;
 }
 
+// `bsc correspond` writes one map line per vertex of the source file, also when the loader
+// dropped some (here an unreferenced last vertex): those lines are -1.
+TEST(BadInputShapes, CorrespondWritesALinePerSourceFileVertex) {
+  test::TempDir dir;
+  Mesh sphere = test::icosphere(3);
+  const auto target = dir / "target.obj", source = dir / "source.obj";
+  write_obj(target, sphere);
+  const Eigen::Index n = sphere.V.rows();
+  sphere.V.conservativeResize(n + 1, 3);
+  sphere.V.row(n) << 5, 5, 5;  // in no face
+  write_obj(source, sphere);
+  const auto map = dir / "m.txt";
+  const auto r =
+      test::run_bsc({"correspond", source.string(), target.string(), "--out", map.string()}, 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(map);
+  std::vector<int> lines;
+  for (int v; in >> v;) lines.push_back(v);
+  ASSERT_EQ(static_cast<Eigen::Index>(lines.size()), n + 1);
+  EXPECT_EQ(lines.back(), -1);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    EXPECT_GE(lines[v], 0) << v;
+    EXPECT_LT(lines[v], n) << v;
+  }
+}
+
 // The pipeline is scale-invariant: the same pose in millimetres gives the same skeleton
 // (scaled) and the same correspondence.
 TEST(BadInputShapes, AFrameInMillimetresGivesTheScaledSkeletonAndTheSameMap) {

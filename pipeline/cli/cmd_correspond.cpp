@@ -89,9 +89,7 @@ void add_correspond_command(CLI::App& app, CommandRun& run) {
       if (t.mesh.is_point_set()) fs = source_features_for_point_sets(fs, options);
       const CorrespondenceResult r = correspond(fs, ft, options, &cancel);
       // Lines follow the source file's numbering; vertices the loader dropped get -1.
-      int file_vertices = 0;
-      for (int v : s.file_index) file_vertices = std::max(file_vertices, v + 1);
-      std::vector<int> by_file(file_vertices, -1);
+      std::vector<int> by_file(s.file_vertices, -1);
       for (size_t i = 0; i < s.file_index.size(); ++i)
         by_file[s.file_index[i]] = t.file_vertex(r.map[i]);
       write_file_atomically(o->out, [&](std::ostream& out) {
