@@ -195,12 +195,17 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
                                words[1] != "binary_big_endian"))
         refuse(where + "unknown format " + quoted_token(words.size() > 1 ? words[1] : ""));
       if (words.size() != 3 || words[2] != "1.0") refuse(where + "the format version must be 1.0");
+      if (!format.empty()) refuse(where + "a second format line");
       format = std::string(words[1]);
     } else if (key == "element") {
       Element e;
       if (words.size() != 3 || !parse_count(words[2], e.count))
         refuse(where + "expected 'element NAME COUNT'");
       e.name = std::string(words[1]);
+      // The counts checked below must be the ones the reader uses: one element per name.
+      for (const auto& other : elements)
+        if (other.name == e.name)
+          refuse(where + "element " + quoted_token(e.name) + " declared twice");
       elements.push_back(e);
     } else if (key == "property") {
       if (elements.empty()) refuse(where + "a property before any element");
@@ -227,6 +232,12 @@ void check_ply(const Refusal& refuse, std::string_view head, std::uint64_t size,
     refuse("the header has no end_header line (truncated)");
   }
   if (format.empty()) refuse("the header has no format line");
+  // An element without properties takes no bytes, so no file size bounds its count; the
+  // reader would still step through every one of them.
+  for (const auto& e : elements)
+    if (e.count > 0 && e.properties == 0)
+      refuse("its header declares " + count_text(e.count) + " " + e.name +
+             " elements without properties");
   const std::uint64_t body = size - std::min<std::uint64_t>(size, pos);
   long double needed = 0;
   for (const auto& e : elements) {

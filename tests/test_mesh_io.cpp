@@ -350,6 +350,21 @@ TEST(HeaderChecks, NameTheProblem) {
   EXPECT_NE(problem("ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty quux x\nend_header\n").find("quux"),
             std::string::npos);
   EXPECT_NE(problem("ply", "ply\nformat xml 1.0\nend_header\n").find("format"), std::string::npos);
+  // Headers whose counts bound nothing (fuzz_mesh_ply: OpenMesh stepped through 2e9
+  // vertices of no bytes): a property-less element, an element or format given twice.
+  const std::string binary = "ply\nformat binary_little_endian 1.0\n";
+  EXPECT_NE(
+      problem("ply", binary + "element vertex 2000000000\nend_header\n").find("without properties"),
+      std::string::npos);
+  EXPECT_NE(
+      problem("ply",
+              binary + "element vertex 2000000000\nelement vertex 1\nproperty float x\nend_header\n"
+                       "0000")
+          .find("declared twice"),
+      std::string::npos);
+  EXPECT_NE(problem("ply", binary + "format ascii 1.0\nend_header\n").find("second format"),
+            std::string::npos);
+  EXPECT_EQ(problem("ply", binary + "element vertex 0\nend_header\n"), "");
   std::string stl(84 + 50, '\0');
   stl[80] = 1;
   EXPECT_EQ(problem("stl", stl), "");
