@@ -294,6 +294,9 @@ double placement_distance(const Vertices& a, const Vertices& b) {
 CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures& target,
                                 const CorrespondenceOptions& options, const CancelToken* cancel,
                                 const Vertices* near_placement) {
+  // A placement of other vertices than the source's is no guide: ignored throughout.
+  if (near_placement && near_placement->rows() != source.mesh.num_vertices())
+    near_placement = nullptr;
   CorrespondenceResult result;
   auto t = StageClock::now();
   auto hypotheses = match_base_points(source.base, target.base, options.matching);
@@ -490,7 +493,7 @@ CorrespondenceResult correspond(const ShapeFeatures& source, const ShapeFeatures
                      screen_cost[k], cost[k]);
     }
     size_t best = std::min_element(cost.begin(), cost.end()) - cost.begin();
-    if (near_placement && near_placement->rows() == source.mesh.num_vertices()) {
+    if (near_placement) {
       const double limit = options.near_placement_cost_ratio * cost[best];
       double nearest = std::numeric_limits<double>::infinity();
       for (size_t k = 0; k < K; ++k) {
