@@ -52,10 +52,10 @@ void add_rig_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--as-points", o->as_points,
                 "Read the frames as point sets (their faces dropped); frames without faces are "
                 "point sets anyway");
-  cmd->add_flag("--open-holes", o->open_holes,
-                "Match source and frame meshes with holes as they are, instead of with their holes "
-                "capped "
-                "(the default: a hole's rim otherwise pulls the registration into it)");
+  cmd->add_flag(
+      "--open-holes", o->open_holes,
+      "Match source and frame meshes with holes as they are, instead of with their "
+      "holes capped (the default: a hole's rim otherwise pulls the registration into it)");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
   cmd->add_option("--joint-pivots", o->joint_pivots,
                   "Move the rig's joints to the points their bones turn about over the sequence: "
