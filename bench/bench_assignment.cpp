@@ -28,13 +28,20 @@ void BM_Assignment(benchmark::State& state) {
   Eigen::MatrixXd source, target;
   make_embeddings(static_cast<int>(state.range(0)), 8, 0.01, source, target);
   bsc::AssignmentOptions options;
-  options.algorithm = state.range(1) ? bsc::FlowAlgorithm::CostScaling : bsc::FlowAlgorithm::NetworkSimplex;
+  options.solver = static_cast<bsc::AssignmentSolver>(state.range(1));
   bsc::AssignmentStats stats;
   for (auto _ : state) benchmark::DoNotOptimize(bsc::min_cost_assignment(source, target, options, &stats));
   state.counters["arcs"] = stats.arcs;
   state.counters["unmatched"] = stats.unmatched;
 }
-BENCHMARK(BM_Assignment)->Args({2500, 0})->Args({10000, 0})->Args({10000, 1})->Unit(benchmark::kMillisecond);
+// Solvers: 0 augmenting paths, 1 network simplex, 2 cost scaling.
+BENCHMARK(BM_Assignment)
+    ->Args({2500, 0})
+    ->Args({2500, 1})
+    ->Args({10000, 0})
+    ->Args({10000, 1})
+    ->Args({10000, 2})
+    ->Unit(benchmark::kMillisecond);
 
 // The final map's flow (correspondence.cpp): two neighbouring crane frames, already close
 // as aligned surfaces are, in positions per sqrt(area) plus 0.05 x normals, 3 candidates.
@@ -50,7 +57,8 @@ void BM_AlignedSurfaceAssignment(benchmark::State& state) {
   const Eigen::MatrixXd target = features(bsc::load_mesh(dir / "mesh_0051.obj").mesh);
   const bsc::KdTree target_tree(target);
   bsc::AssignmentOptions options;
-  options.candidates = 3;
+  options.candidates = static_cast<int>(state.range(0));
+  options.solver = static_cast<bsc::AssignmentSolver>(state.range(1));
   bsc::AssignmentStats stats;
   for (auto _ : state)
     benchmark::DoNotOptimize(
@@ -58,7 +66,9 @@ void BM_AlignedSurfaceAssignment(benchmark::State& state) {
   state.counters["arcs"] = stats.arcs;
   state.counters["unmatched"] = stats.unmatched;
 }
-BENCHMARK(BM_AlignedSurfaceAssignment)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AlignedSurfaceAssignment)
+    ->ArgsProduct({{3, 6, 12, 24}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_NearestAssignment(benchmark::State& state) {
   Eigen::MatrixXd source, target;

@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "kdtree.h"
+#include "sparse_assignment.h"
 
 namespace bsc {
 
@@ -26,7 +27,7 @@ namespace {
 // capacity; returns map entries (or -1 where the overflow arc was used).
 std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target,
                             const std::vector<int>& sources, const std::vector<int>& targets,
-                            const std::vector<int>& spare, int k, FlowAlgorithm algorithm,
+                            const std::vector<int>& spare, int k, AssignmentSolver solver,
                             int* arc_count, const KdTree* all_targets_tree) {
   const int ns = static_cast<int>(sources.size()), nt = static_cast<int>(targets.size());
   std::vector<int> map(ns, -1);
@@ -75,6 +76,20 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
   // Integer costs with ~1e-6 relative resolution; the overflow arc costs more than any
   // candidate, so the flow uses it only when the candidates cannot absorb a source.
   const double scale = max_distance > 0 ? 1e6 / max_distance : 1.0;
+  constexpr int64_t kOverflowCost = 4'000'000;
+  if (solver == AssignmentSolver::AugmentingPaths) {
+    std::vector<std::vector<std::pair<int, int64_t>>> arcs(ns);
+    for (int i = 0; i < ns; ++i) {
+      arcs[i].reserve(candidates[i].size());
+      for (const auto& [j, d] : candidates[i]) arcs[i].emplace_back(j, std::llround(d * scale));
+      *arc_count += static_cast<int>(arcs[i].size()) + 1;
+    }
+    *arc_count += nt;
+    const SparseAssignmentResult solved = sparse_min_cost_assignment(arcs, spare, kOverflowCost);
+    for (int i = 0; i < ns; ++i)
+      if (solved.target[i] >= 0) map[i] = targets[solved.target[i]];
+    return map;
+  }
   const int sink = ns + nt;
   std::vector<FlowArc> arcs;
   arcs.reserve(total + nt + ns);
@@ -82,12 +97,15 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
     for (const auto& [j, d] : candidates[i]) arcs.push_back({i, ns + j, 1, static_cast<int64_t>(std::llround(d * scale))});
   const size_t candidate_arcs = arcs.size();
   for (int j = 0; j < nt; ++j) arcs.push_back({ns + j, sink, spare[j], 0});
-  for (int i = 0; i < ns; ++i) arcs.push_back({i, sink, 1, static_cast<int64_t>(4e6)});
+  for (int i = 0; i < ns; ++i) arcs.push_back({i, sink, 1, kOverflowCost});
   std::vector<int> supply(ns + nt + 1, 0);
   for (int i = 0; i < ns; ++i) supply[i] = 1;
   supply[sink] = -ns;
   *arc_count += static_cast<int>(arcs.size());
-  const FlowResult flow = solve_min_cost_flow(ns + nt + 1, supply, arcs, algorithm);
+  const FlowResult flow =
+      solve_min_cost_flow(ns + nt + 1, supply, arcs,
+                          solver == AssignmentSolver::CostScaling ? FlowAlgorithm::CostScaling
+                                                                  : FlowAlgorithm::NetworkSimplex);
   if (flow.feasible)
     for (size_t a = 0; a < candidate_arcs; ++a)
       if (flow.flow[a] > 0) map[arcs[a].from] = targets[arcs[a].to - ns];
@@ -117,8 +135,8 @@ std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen:
         targets.push_back(j);
         spare.push_back(capacity - load[j]);
       }
-    const auto part = flow_round(source, target, pending, targets, spare, k, options.algorithm,
-                                 &arcs, target_tree);
+    const auto part =
+        flow_round(source, target, pending, targets, spare, k, options.solver, &arcs, target_tree);
     std::vector<int> still;
     for (size_t i = 0; i < pending.size(); ++i) {
       if (part[i] < 0) {

@@ -11,10 +11,18 @@
 
 namespace bsc {
 
+// How the flow is solved: shortest augmenting paths (sparse_assignment.h) or LEMON's
+// network simplex or cost scaling on the flow graph. All reach the same optimum (ties
+// aside). BM_AlignedSurfaceAssignment (crane frames 50/51, 3 candidates): 19 / 30 ms;
+// BM_Assignment, 10k points: 38 / 53 / 84 ms; `bsc rig` on the crane 175 frames: 54.0 /
+// 61.4 s wall, skinning RMSE 1.116 % both. With 12 candidates the searches grow and the
+// network simplex is the faster (228 / 130 ms).
+enum class AssignmentSolver { AugmentingPaths, NetworkSimplex, CostScaling };
+
 struct AssignmentOptions {
   // Candidate targets per source point (and candidate sources per target point).
   int candidates = 8;
-  FlowAlgorithm algorithm = FlowAlgorithm::NetworkSimplex;
+  AssignmentSolver solver = AssignmentSolver::AugmentingPaths;
   // Flow rounds: sources the candidates could not absorb go round again against the
   // targets left, with 3x the candidates. After the last round they take their nearest
   // target (the map is then not one-to-one there, but no vertex is sent far away).

@@ -9,6 +9,7 @@
 #include "assignment.h"
 #include "flow/min_cost_flow.h"
 #include "kdtree.h"
+#include "sparse_assignment.h"
 
 namespace bsc {
 namespace {
@@ -178,6 +179,102 @@ TEST(Assignment, LeftoverSourcesTakeTheirNearestTarget) {
       leftovers_seen += static_cast<int>(sources.size()) - 1;
     }
     EXPECT_GT(leftovers_seen, 0) << n;
+  }
+}
+
+// The augmenting-path solver reaches the flow's optimum: random sparse instances with
+// capacities above one, candidates that run out (overflow) and ties, against LEMON's
+// network simplex on the same arcs.
+TEST(SparseAssignment, ReachesTheMinCostFlowsOptimum) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int ns = 20 + static_cast<int>(rng() % 300), nt = 10 + static_cast<int>(rng() % 300);
+    const int max_capacity = 1 + trial % 3;
+    const int degree = 1 + static_cast<int>(rng() % 6);
+    const int64_t max_cost = trial % 4 == 0 ? 5 : 1000;  // few distinct costs: many ties
+    const int64_t overflow = 2 * max_cost + static_cast<int64_t>(rng() % (2 * max_cost));
+    std::vector<int> capacity(nt);
+    for (int& c : capacity) c = 1 + static_cast<int>(rng() % max_capacity);
+    std::vector<std::vector<std::pair<int, int64_t>>> candidates(ns);
+    std::vector<FlowArc> arcs;
+    for (int i = 0; i < ns; ++i) {
+      std::set<int> chosen;
+      // Targets near the source's place in the order: a geometric-like neighbourhood.
+      const int centre = static_cast<int>(static_cast<int64_t>(i) * nt / ns);
+      for (int k = 0; k < degree; ++k)
+        chosen.insert(std::clamp(centre + static_cast<int>(rng() % 11) - 5, 0, nt - 1));
+      for (int j : chosen) {
+        const int64_t cost = static_cast<int64_t>(rng() % (max_cost + 1));
+        candidates[i].emplace_back(j, cost);
+        arcs.push_back({i, ns + j, 1, cost});
+      }
+    }
+    const int sink = ns + nt;
+    for (int j = 0; j < nt; ++j) arcs.push_back({ns + j, sink, capacity[j], 0});
+    for (int i = 0; i < ns; ++i) arcs.push_back({i, sink, 1, overflow});
+    std::vector<int> supply(ns + nt + 1, 0);
+    for (int i = 0; i < ns; ++i) supply[i] = 1;
+    supply[sink] = -ns;
+    const FlowResult flow = solve_min_cost_flow(ns + nt + 1, supply, arcs);
+    ASSERT_TRUE(flow.feasible);
+    const SparseAssignmentResult solved =
+        sparse_min_cost_assignment(candidates, capacity, overflow);
+    EXPECT_EQ(solved.total_cost, flow.total_cost) << "trial " << trial;
+    // The result is an assignment of that cost within the capacities.
+    ASSERT_EQ(solved.target.size(), static_cast<size_t>(ns));
+    std::vector<int> load(nt, 0);
+    int64_t cost = 0;
+    for (int i = 0; i < ns; ++i) {
+      const int j = solved.target[i];
+      if (j < 0) {
+        cost += overflow;
+        continue;
+      }
+      const auto arc = std::find_if(candidates[i].begin(), candidates[i].end(),
+                                    [&](const auto& a) { return a.first == j; });
+      ASSERT_NE(arc, candidates[i].end()) << "trial " << trial << ": not a candidate";
+      cost += arc->second;
+      ++load[j];
+    }
+    EXPECT_EQ(cost, solved.total_cost);
+    for (int j = 0; j < nt; ++j) EXPECT_LE(load[j], capacity[j]);
+  }
+}
+
+// Where the greedy start is wrong the searches undo it: both sources prefer target 0, and
+// the cheaper whole takes the second source there.
+TEST(SparseAssignment, SearchesUndoTheGreedyStart) {
+  const auto solved =
+      sparse_min_cost_assignment({{{0, 1}, {1, 10}}, {{0, 2}, {1, 50}}}, {1, 1}, 1000);
+  EXPECT_EQ(solved.target, (std::vector<int>{1, 0}));
+  EXPECT_EQ(solved.total_cost, 12);
+  // A source whose only candidate is taken more cheaply by another takes the overflow.
+  const auto overflowed = sparse_min_cost_assignment({{{0, 1}}, {{0, 5}}}, {1}, 100);
+  EXPECT_EQ(overflowed.target, (std::vector<int>{0, -1}));
+  EXPECT_EQ(overflowed.total_cost, 101);
+  EXPECT_THROW(sparse_min_cost_assignment({{{3, 1}}}, {1}, 100), std::invalid_argument);
+}
+
+// The assignment's solvers give maps of the same total cost on embedded point sets.
+TEST(Assignment, SolversAgree) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const int n : {400, 2000}) {
+    Eigen::MatrixXd source(n, 3), target(n + n / 5, 3);
+    for (Eigen::Index i = 0; i < source.rows(); ++i) source.row(i) << u(rng), u(rng), u(rng);
+    for (Eigen::Index i = 0; i < target.rows(); ++i) target.row(i) << u(rng), u(rng), u(rng);
+    double cost[3] = {0, 0, 0};
+    for (int solver = 0; solver < 3; ++solver) {
+      AssignmentOptions options;
+      options.candidates = 6;
+      options.solver = static_cast<AssignmentSolver>(solver);
+      AssignmentStats stats;
+      const auto map = min_cost_assignment(source, target, options, &stats);
+      EXPECT_EQ(std::set<int>(map.begin(), map.end()).size(), static_cast<size_t>(n));
+      cost[solver] = stats.mean_cost;
+    }
+    EXPECT_NEAR(cost[0], cost[1], 1e-6 * cost[1]) << n;
+    EXPECT_NEAR(cost[0], cost[2], 1e-6 * cost[1]) << n;
   }
 }
 
