@@ -111,10 +111,9 @@ class Solver {
         const int i = node;
         if (d > distance_source_[i]) continue;
         settled_.push_back(node);
-        if (match_[i] != kOverflow) {
-          const int64_t via_overflow = d + overflow_cost_ + potential_source_[i];
-          if (via_overflow < sink_distance) sink_distance = via_overflow, sink_via = -2 - i;
-        }
+        // Sources on a search are the free start or held by a target: none is in the overflow.
+        const int64_t via_overflow = d + overflow_cost_ + potential_source_[i];
+        if (via_overflow < sink_distance) sink_distance = via_overflow, sink_via = -2 - i;
         for (const auto& [j, c] : candidates_[i]) {
           if (j == match_[i]) continue;
           const int64_t nd = d + c + potential_source_[i] - potential_target_[j];
@@ -159,11 +158,10 @@ class Solver {
     int target = sink_via;
     if (sink_via < 0) {
       const int i = -2 - sink_via;
-      target = match_[i];
+      target = match_[i];  // kFree (negative) when i is the start: nothing moves after it
       if (target >= 0) unassign(i);
       match_[i] = kOverflow;
       match_cost_[i] = 0;
-      if (i == start) target = -1;
     }
     while (target >= 0) {
       const int i = predecessor_[target];
