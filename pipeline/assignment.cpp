@@ -77,15 +77,15 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
   // candidate, so the flow uses it only when the candidates cannot absorb a source.
   const double scale = max_distance > 0 ? 1e6 / max_distance : 1.0;
   constexpr int64_t kOverflowCost = 4'000'000;
+  std::vector<std::vector<std::pair<int, int64_t>>> costs(ns);
+  for (int i = 0; i < ns; ++i) {
+    costs[i].reserve(candidates[i].size());
+    for (const auto& [j, d] : candidates[i]) costs[i].emplace_back(j, std::llround(d * scale));
+  }
+  // The flow graph's arcs: the candidates, one per target to the sink, one overflow per source.
+  *arc_count += static_cast<int>(total) + nt + ns;
   if (solver == AssignmentSolver::AugmentingPaths) {
-    std::vector<std::vector<std::pair<int, int64_t>>> arcs(ns);
-    for (int i = 0; i < ns; ++i) {
-      arcs[i].reserve(candidates[i].size());
-      for (const auto& [j, d] : candidates[i]) arcs[i].emplace_back(j, std::llround(d * scale));
-      *arc_count += static_cast<int>(arcs[i].size()) + 1;
-    }
-    *arc_count += nt;
-    const SparseAssignmentResult solved = sparse_min_cost_assignment(arcs, spare, kOverflowCost);
+    const SparseAssignmentResult solved = sparse_min_cost_assignment(costs, spare, kOverflowCost);
     for (int i = 0; i < ns; ++i)
       if (solved.target[i] >= 0) map[i] = targets[solved.target[i]];
     return map;
@@ -94,14 +94,13 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
   std::vector<FlowArc> arcs;
   arcs.reserve(total + nt + ns);
   for (int i = 0; i < ns; ++i)
-    for (const auto& [j, d] : candidates[i]) arcs.push_back({i, ns + j, 1, static_cast<int64_t>(std::llround(d * scale))});
+    for (const auto& [j, c] : costs[i]) arcs.push_back({i, ns + j, 1, c});
   const size_t candidate_arcs = arcs.size();
   for (int j = 0; j < nt; ++j) arcs.push_back({ns + j, sink, spare[j], 0});
   for (int i = 0; i < ns; ++i) arcs.push_back({i, sink, 1, kOverflowCost});
   std::vector<int> supply(ns + nt + 1, 0);
   for (int i = 0; i < ns; ++i) supply[i] = 1;
   supply[sink] = -ns;
-  *arc_count += static_cast<int>(arcs.size());
   const FlowResult flow =
       solve_min_cost_flow(ns + nt + 1, supply, arcs,
                           solver == AssignmentSolver::CostScaling ? FlowAlgorithm::CostScaling
