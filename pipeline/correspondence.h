@@ -124,7 +124,14 @@ struct CorrespondenceOptions {
   int source_samples = 2000;         // farthest-point samples of the source
   int target_samples = 3000;         // spread samples of the target
   ZoomOutOptions zoomout;
-  double normal_weight = 0.05;   // normals' share of the final embedding (x sqrt(area))
+  // Normals' share of the final embedding (x sqrt(area)). Normals tell how a region of the
+  // aligned source is turned, which positions alone do not along a smooth surface (torso,
+  // hips), so they hold the map from sliding there. bsc rig skinning RMSE with 0.02 (rig
+  // rounds only) / 0.05 / 0.1 / 0.15 (0.4 rig rounds only): crane, 175 frames 1.236 /
+  // 1.116 / 1.049 / 1.049 (1.177) %; CesiumMan with its given skeleton 0.336 / 0.303 /
+  // 0.320 %, extracted 0.578 / 0.515 / 0.536 %; crane every 5th frame as half its points
+  // (scripts/point-set-check.sh 5) 2.02 / 1.86 % at 0.05 / 0.1.
+  double normal_weight = 0.1;
   AssignmentOptions assignment;  // the paper's map (min-cost flow on the embedding)
   // The final map's flow: between aligned surfaces each vertex's image is close by, so few
   // candidates do; they grow with the sources per target vertex, up to max_candidate_scale.
