@@ -27,8 +27,9 @@ namespace {
 // capacity; returns map entries (or -1 where the overflow arc was used).
 std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd& target,
                             const std::vector<int>& sources, const std::vector<int>& targets,
-                            const std::vector<int>& spare, int k, AssignmentSolver solver,
-                            int* arc_count, const KdTree* all_targets_tree) {
+                            const std::vector<int>& spare, int k, double epsilon,
+                            AssignmentSolver solver, int* arc_count,
+                            const KdTree* all_targets_tree) {
   const int ns = static_cast<int>(sources.size()), nt = static_cast<int>(targets.size());
   std::vector<int> map(ns, -1);
   if (ns == 0 || nt == 0) return map;
@@ -51,7 +52,7 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
     const KdTree& tree = all ? *all_targets_tree : *own;
     for (int i = 0; i < ns; ++i) {
       q = S.row(i).transpose();
-      tree.nearest(q.data(), k, idx, d2);
+      tree.nearest(q.data(), k, idx, d2, epsilon);
       for (size_t m = 0; m < idx.size(); ++m) candidates[i].emplace_back(idx[m], std::sqrt(d2[m]));
     }
   }
@@ -60,7 +61,7 @@ std::vector<int> flow_round(const Eigen::MatrixXd& source, const Eigen::MatrixXd
     const int back = std::max(1, std::min(k / 2, ns));
     for (int j = 0; j < nt; ++j) {
       q = T.row(j).transpose();
-      tree.nearest(q.data(), back, idx, d2);
+      tree.nearest(q.data(), back, idx, d2, epsilon);
       for (size_t m = 0; m < idx.size(); ++m) candidates[idx[m]].emplace_back(j, std::sqrt(d2[m]));
     }
   }
@@ -134,8 +135,8 @@ std::vector<int> min_cost_assignment(const Eigen::MatrixXd& source, const Eigen:
         targets.push_back(j);
         spare.push_back(capacity - load[j]);
       }
-    const auto part =
-        flow_round(source, target, pending, targets, spare, k, options.solver, &arcs, target_tree);
+    const auto part = flow_round(source, target, pending, targets, spare, k,
+                                 options.candidate_epsilon, options.solver, &arcs, target_tree);
     std::vector<int> still;
     for (size_t i = 0; i < pending.size(); ++i) {
       if (part[i] < 0) {

@@ -27,6 +27,11 @@ struct AssignmentOptions {
   // targets left, with 3x the candidates. After the last round they take their nearest
   // target (the map is then not one-to-one there, but no vertex is sent far away).
   int rounds = 1;
+  // Candidates as approximate nearest neighbours: each within (1 + candidate_epsilon) times
+  // the distance of the exact one of its rank. The flow chooses among them, so a near
+  // candidate serves as well, and the search costs much less in the final map's nine
+  // dimensions. 0: exact.
+  double candidate_epsilon = 0;
 };
 
 struct AssignmentStats {

@@ -125,17 +125,43 @@ HypothesisTest test_hypothesis(const Eigen::MatrixXd& Ds, const Eigen::MatrixXd&
   return t;
 }
 
-// The target's side of the final map: positions (per sqrt(area)) and normals, and a tree
-// over them; the same for every flow of one pair.
+// Each vertex's normal less the normal averaged over its neighbourhood (two rounds of
+// averaging over the faces around it): where and which way the surface bends (a spine's
+// groove, a hip's crease, a shoulder blade), which aligned surfaces share and a smooth
+// stretch of body does not have.
+Eigen::Matrix<double, Eigen::Dynamic, 3> normal_bends(
+    const Faces& F, const Eigen::Matrix<double, Eigen::Dynamic, 3>& normals) {
+  Eigen::Matrix<double, Eigen::Dynamic, 3> averaged = normals;
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Matrix<double, Eigen::Dynamic, 3> sum = averaged;
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int a = 0; a < 3; ++a)
+        sum.row(F(f, a)) += averaged.row(F(f, (a + 1) % 3)) + averaged.row(F(f, (a + 2) % 3));
+    for (Eigen::Index i = 0; i < sum.rows(); ++i) {
+      const double length = sum.row(i).norm();
+      if (length > 0) averaged.row(i) = sum.row(i) / length;
+    }
+  }
+  return normals - averaged;
+}
+
+// The target's side of the final map: positions (per sqrt(area)), normals and their bends,
+// and a tree over them; the same for every flow of one pair.
 struct AlignedTarget {
   Eigen::MatrixXd features;
   KdTree tree;
-  AlignedTarget(const Mesh& target, double sqrt_area, double normal_weight)
-      : features(aligned_features(target.V, target.F, sqrt_area, normal_weight)), tree(features) {}
+  AlignedTarget(const Mesh& target, double sqrt_area, const CorrespondenceOptions& options)
+      : features(aligned_features(target.V, target.F, sqrt_area, options)), tree(features) {}
   static Eigen::MatrixXd aligned_features(const Vertices& V, const Faces& F, double sqrt_area,
-                                          double normal_weight) {
-    Eigen::MatrixXd E(V.rows(), 6);
-    E << (1.0 / sqrt_area) * V, normal_weight * vertex_normals(V, F);
+                                          const CorrespondenceOptions& options) {
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> normals = vertex_normals(V, F);
+    const bool bends = options.bend_weight > 0;
+    Eigen::MatrixXd E(V.rows(), bends ? 9 : 6);
+    if (bends)
+      E << (1.0 / sqrt_area) * V, options.normal_weight * normals,
+          options.bend_weight * normal_bends(F, normals);
+    else
+      E << (1.0 / sqrt_area) * V, options.normal_weight * normals;
     return E;
   }
 };
@@ -147,7 +173,7 @@ std::vector<int> map_aligned_surfaces(const Mesh& source, const Vertices& deform
                                       const CorrespondenceOptions& options,
                                       AssignmentStats* stats) {
   const Eigen::MatrixXd Es =
-      AlignedTarget::aligned_features(deformed, source.F, sqrt_area, options.normal_weight);
+      AlignedTarget::aligned_features(deformed, source.F, sqrt_area, options);
   // A target with fewer vertices takes several sources per vertex; the flow then needs
   // proportionally more candidates to share them out as well (crane as half its points,
   // single flow of 8 candidates: skinning RMSE 2.94 %, 2.81 % with the candidates doubled).
@@ -168,7 +194,7 @@ void final_map(const Mesh& source, const DeformationGraph& graph, const Registra
                CorrespondenceResult& result, AssignmentStats* stats, const CancelToken* cancel) {
   const int n = source.num_vertices();
   const Eigen::VectorXd trust = Eigen::VectorXd::Ones(n);
-  const AlignedTarget aligned_target(target_mesh, sqrt_area, options.normal_weight);
+  const AlignedTarget aligned_target(target_mesh, sqrt_area, options);
   registration.iterations = options.map_round_iterations;
   for (int round = 0;; ++round) {
     result.map = map_aligned_surfaces(source, registered.deformed, aligned_target, sqrt_area,

@@ -132,12 +132,22 @@ struct CorrespondenceOptions {
   // 0.320 %, extracted 0.578 / 0.515 / 0.536 %; crane every 5th frame as half its points
   // (scripts/point-set-check.sh 5) 2.02 / 1.86 % at 0.05 / 0.1.
   double normal_weight = 0.1;
+  // Share of the normals' bends (each vertex's normal less its neighbourhood's) in the final
+  // embedding: they mark where the surface creases and which way, so a map slides less
+  // along a smooth-looking torso. bsc rig skinning RMSE with 0 / 0.1 / 0.2 / 0.4 / 0.8:
+  // crane, 175 frames 1.049 / 1.008 / 0.955 / 0.926 / 1.060 % (wall 56.6 / 59.4 / 65.1 /
+  // 67.8 / 70.5 s: nine dimensions to search instead of six); CesiumMan with its given
+  // skeleton 0.303 / - / 0.259 / 0.372 %, extracted 0.515 / - / 0.447 / 0.499 %. 0: none.
+  double bend_weight = 0.2;
   AssignmentOptions assignment;  // the paper's map (min-cost flow on the embedding)
   // The final map's flow: between aligned surfaces each vertex's image is close by, so few
   // candidates do; they grow with the sources per target vertex, up to max_candidate_scale.
   AssignmentOptions final_assignment = [] {
     AssignmentOptions o;
     o.candidates = 3;
+    // Crane, 175 frames: skinning RMSE 0.955 / 0.956 / 0.960 % with 0 / 2 / 5, wall 67.1 /
+    // 58.8 / 59.3 s.
+    o.candidate_epsilon = 2.0;
     return o;
   }();
   double max_candidate_scale = 4.0;

@@ -67,12 +67,14 @@ struct TreeImpl final : KdTree::Impl {
 };
 
 // Dimensions known at compile time make nanoflann's distance loops unrolled. Only the
-// hot ones: positions (3) and the final map's positions plus normals (6); the
+// hot ones: positions (3) and the final map's positions plus normals (6) and their bends
+// (9); the
 // correspondence's embeddings (4-16) gained 0.3 % of its instructions, not worth a
 // nanoflann instantiation each (their compile time, above all under the sanitizers).
 std::unique_ptr<KdTree::Impl> make_tree(const Eigen::MatrixXd& points) {
   if (points.cols() == 3) return std::make_unique<TreeImpl<3>>(points);
   if (points.cols() == 6) return std::make_unique<TreeImpl<6>>(points);
+  if (points.cols() == 9) return std::make_unique<TreeImpl<9>>(points);
   return std::make_unique<TreeImpl<-1>>(points);
 }
 
@@ -88,13 +90,13 @@ int KdTree::size() const { return static_cast<int>(impl_->count); }
 int KdTree::dimension() const { return static_cast<int>(impl_->dim); }
 
 void KdTree::nearest(const double* query, int k, std::vector<int>& indices,
-                     std::vector<double>& squared) const {
+                     std::vector<double>& squared, double epsilon) const {
   k = std::min(k, size());
   indices.resize(std::max(k, 0));
   squared.resize(std::max(k, 0));
   if (k <= 0) return;
   size_t found = 0;
-  impl_->knn(query, k, indices.data(), squared.data(), &found, 0.0f);
+  impl_->knn(query, k, indices.data(), squared.data(), &found, static_cast<float>(epsilon));
   indices.resize(found);
   squared.resize(found);
 }

@@ -18,8 +18,10 @@ class KdTree {
   int size() const;
   int dimension() const;
   // The k nearest points to `query` (d values): indices and squared distances, nearest first.
+  // With epsilon > 0, each found point within (1 + epsilon) times the distance of the true
+  // one of its rank (approximate, much faster in many dimensions).
   void nearest(const double* query, int k, std::vector<int>& indices,
-               std::vector<double>& squared_distances) const;
+               std::vector<double>& squared_distances, double epsilon = 0) const;
   // The nearest point; with epsilon > 0 one within (1 + epsilon) times its distance
   // (approximate, much faster in many dimensions). -1 for an empty tree.
   int nearest(const double* query, double epsilon = 0) const;

@@ -19,7 +19,7 @@ namespace {
 TEST(KdTree, AnswersLikeABruteForceSearchInEveryDimension) {
   std::mt19937 rng(7);
   std::normal_distribution<double> gauss;
-  for (int dim : {1, 2, 3, 4, 6, 10, 16, 17, 23}) {
+  for (int dim : {1, 2, 3, 4, 6, 9, 10, 16, 17, 23}) {
     Eigen::MatrixXd P(600, dim);
     for (Eigen::Index i = 0; i < P.size(); ++i) P.data()[i] = gauss(rng);
     const KdTree tree(P);
@@ -40,6 +40,18 @@ TEST(KdTree, AnswersLikeABruteForceSearchInEveryDimension) {
         EXPECT_NEAR(d2[k], all[k].first, 1e-12);
       }
       EXPECT_EQ(tree.nearest(x.data()), all[0].second);
+      // Approximate k nearest: distinct points, nearest first, the k-th within (1 + epsilon)
+      // of the exact k-th distance.
+      tree.nearest(x.data(), 5, idx, d2, 2.0);
+      ASSERT_EQ(idx.size(), 5u);
+      EXPECT_EQ(std::set<int>(idx.begin(), idx.end()).size(), 5u);
+      for (int k = 0; k < 5; ++k) {
+        EXPECT_NEAR(d2[k], (P.row(idx[k]) - x.transpose()).squaredNorm(), 1e-12);
+        if (k > 0) {
+          EXPECT_LE(d2[k - 1], d2[k]);
+        }
+        EXPECT_LE(std::sqrt(d2[k]), 3.0 * std::sqrt(all[k].first) + 1e-12) << "dimension " << dim;
+      }
       // Approximate: within (1 + epsilon) of the nearest distance.
       const int approx = tree.nearest(x.data(), 1.0);
       EXPECT_LE(std::sqrt((P.row(approx) - x.transpose()).squaredNorm()),
