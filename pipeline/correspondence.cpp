@@ -155,13 +155,9 @@ struct AlignedTarget {
   static Eigen::MatrixXd aligned_features(const Vertices& V, const Faces& F, double sqrt_area,
                                           const CorrespondenceOptions& options) {
     const Eigen::Matrix<double, Eigen::Dynamic, 3> normals = vertex_normals(V, F);
-    const bool bends = options.bend_weight > 0;
-    Eigen::MatrixXd E(V.rows(), bends ? 9 : 6);
-    if (bends)
-      E << (1.0 / sqrt_area) * V, options.normal_weight * normals,
-          options.bend_weight * normal_bends(F, normals);
-    else
-      E << (1.0 / sqrt_area) * V, options.normal_weight * normals;
+    Eigen::MatrixXd E(V.rows(), options.bend_weight > 0 ? 9 : 6);
+    E.leftCols(6) << (1.0 / sqrt_area) * V, options.normal_weight * normals;
+    if (options.bend_weight > 0) E.rightCols(3) = options.bend_weight * normal_bends(F, normals);
     return E;
   }
 };

@@ -68,9 +68,8 @@ struct TreeImpl final : KdTree::Impl {
 
 // Dimensions known at compile time make nanoflann's distance loops unrolled. Only the
 // hot ones: positions (3) and the final map's positions plus normals (6) and their bends
-// (9); the
-// correspondence's embeddings (4-16) gained 0.3 % of its instructions, not worth a
-// nanoflann instantiation each (their compile time, above all under the sanitizers).
+// (9); the correspondence's embeddings (4-16) gained 0.3 % of its instructions, not worth
+// a nanoflann instantiation each (their compile time, above all under the sanitizers).
 std::unique_ptr<KdTree::Impl> make_tree(const Eigen::MatrixXd& points) {
   if (points.cols() == 3) return std::make_unique<TreeImpl<3>>(points);
   if (points.cols() == 6) return std::make_unique<TreeImpl<6>>(points);
